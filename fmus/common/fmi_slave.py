@@ -1,0 +1,145 @@
+"""Thin helpers shared by the pythonfmu wrappers (the only module in fmus/common that imports FMI).
+
+A wrapper subclasses :class:`ShipSlave`, declares its variables with :meth:`ShipSlave.declare`,
+builds its physics object in :meth:`ShipSlave.setup_model` from the parameter values (the frozen
+parameter dataclass validates them and raises ``ParameterError`` naming the field), and computes
+outputs in :meth:`ShipSlave.compute_outputs` / :meth:`ShipSlave.advance`.
+
+Protocol every FMU follows (docs/interfaces.md):
+
+* ``exit_initialization_mode`` builds the model from parameters and computes all outputs at the
+  start time from the parameters and the inputs set so far, so a master that exits
+  initialization in dependency order sees consistent values.
+* ``do_step(t, h)`` advances internal state from ``t`` to ``t + h`` holding the inputs constant
+  (zero-order hold) and leaves the outputs at ``t + h``.
+* Non-finite inputs or outputs make ``do_step`` fail with a logged reason (fmi2Error).
+* Variable descriptions end in the unit in brackets, e.g. ``"surge velocity [m/s]"``; the build
+  turns these into real FMI units.
+* ``direct_feedthrough`` (class attribute) tells the build whether outputs depend directly on
+  inputs at the same instant; False (e.g. the hull, whose outputs are states) lets a master order
+  Gauss-Seidel steps without reporting a false algebraic loop.
+"""
+from __future__ import annotations
+
+import math
+import traceback
+from typing import Any, Dict, List
+
+from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial
+from pythonfmu.enums import Fmi2Status
+from pythonfmu import Real, Integer, Boolean, String
+from pythonfmu.default_experiment import DefaultExperiment
+
+_TYPES = {float: Real, int: Integer, bool: Boolean, str: String}
+
+
+class ShipSlave(Fmi2Slave):
+    """Base class of the project's FMUs: declarative variables, validated setup, guarded steps."""
+
+    direct_feedthrough: bool = True
+    #: FMU default experiment (start, stop, step) used by fmpy.simulate_fmu and other tools.
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=0.05)
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._inputs: List[str] = []
+        self._outputs: List[str] = []
+        self._parameters: List[str] = []
+        self.model = None
+        self.time = 0.0
+        self._t0 = 0.0
+        self._step_index = 0
+
+    # ---- declaration -------------------------------------------------------------------------
+    def declare(self, name: str, causality: str, start: Any, description: str) -> None:
+        """Declare one scalar variable stored as attribute ``name``.
+
+        ``causality`` is ``"input"``, ``"output"`` or ``"parameter"``; the FMI type follows
+        ``type(start)`` (float -> Real, int -> Integer, bool -> Boolean, str -> String).
+        """
+        kind = bool if isinstance(start, bool) else type(start)
+        cls = _TYPES[kind]
+        setattr(self, name, start)
+        kw: Dict[str, Any] = {"description": description}
+        if causality == "parameter":
+            kw.update(causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed)
+            self._parameters.append(name)
+        elif causality == "input":
+            kw.update(causality=Fmi2Causality.input)
+            if cls is not Real:
+                kw.update(variability=Fmi2Variability.discrete)
+            self._inputs.append(name)
+        elif causality == "output":
+            kw.update(causality=Fmi2Causality.output, initial=Fmi2Initial.exact)
+            if cls is not Real:
+                kw.update(variability=Fmi2Variability.discrete)
+            self._outputs.append(name)
+        else:
+            raise ValueError(f"unknown causality {causality!r} for {name}")
+        self.register_variable(cls(name, start=start, **kw))
+
+    def parameter_values(self) -> Dict[str, Any]:
+        return {n: getattr(self, n) for n in self._parameters}
+
+    def input_values(self) -> Dict[str, Any]:
+        return {n: getattr(self, n) for n in self._inputs}
+
+    # ---- hooks for subclasses ------------------------------------------------------------------
+    def setup_model(self) -> None:  # pragma: no cover - abstract
+        """Build ``self.model`` from the parameters (raise ParameterError on bad values)."""
+        raise NotImplementedError
+
+    def compute_outputs(self, t: float) -> None:  # pragma: no cover - abstract
+        """Set every output attribute for time ``t`` from the state and current inputs."""
+        raise NotImplementedError
+
+    def advance(self, t: float, h: float) -> None:  # pragma: no cover - abstract
+        """Advance the internal state from ``t`` to ``t + h`` with the current inputs."""
+        raise NotImplementedError
+
+    # ---- FMI callbacks -------------------------------------------------------------------------
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._t0 = float(start_time)
+        self.time = self._t0
+        self._step_index = 0
+
+    def exit_initialization_mode(self):
+        try:
+            self.setup_model()
+            self._check_inputs()
+            self.compute_outputs(self._t0)
+            self._check_outputs(self._t0)
+        except Exception as exc:  # noqa: BLE001 - reported through the FMI logger
+            self._fail(exc, "initialization")
+            raise
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        try:
+            self._check_inputs()
+            self.advance(float(current_time), float(step_size))
+            self._step_index += 1
+            self.time = float(current_time) + float(step_size)
+            self.compute_outputs(self.time)
+            self._check_outputs(self.time)
+        except Exception as exc:  # noqa: BLE001
+            self._fail(exc, f"t={current_time:g}")
+            return False
+        return True
+
+    # ---- guards -------------------------------------------------------------------------------
+    def _check_inputs(self) -> None:
+        for n in self._inputs:
+            v = getattr(self, n)
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ValueError(f"input {n} = {v!r} is not finite")
+
+    def _check_outputs(self, t: float) -> None:
+        for n in self._outputs:
+            v = getattr(self, n)
+            if isinstance(v, float) and not math.isfinite(v):
+                raise FloatingPointError(f"output {n} = {v!r} is not finite at t={t:g} (state diverged)")
+
+    def _fail(self, exc: Exception, where: str) -> None:
+        msg = f"{self.instance_name} ({type(self).__name__}) {where}: {exc}"
+        self.log(msg, Fmi2Status.error)
+        self.log(traceback.format_exc(), Fmi2Status.ok, category="logAll")

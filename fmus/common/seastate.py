@@ -1,0 +1,102 @@
+"""Long-crested irregular sea shared by the hull and the environment (paper eqs 3-4).
+
+Modified Pierson-Moskowitz spectrum (paper eq. 4; design.md section 4; data/physics-data.md
+section 5)::
+
+    S(w) = A_S / w^5 * exp(-B_S / w^4),  A_S = (5/16) Hs^2 w0^4,  B_S = (5/4) w0^4
+
+(the paper prints 0.312 for 5/16). The realization has ``n_waves`` components (paper: 650) on
+bins of width ``dw`` (paper: 0.01 rad/s); component i has a frequency drawn uniformly inside
+``[(i-1) dw, i dw]``, amplitude ``A_i = sqrt(2 S(w_i) dw)``, a phase uniform in ``[0, 2 pi)``
+and deep-water wave number ``k_i = w_i^2 / g``. The elevation, positive up, is::
+
+    zeta(X, Y, t) = sum_i A_i cos(w_i t + eps_i - k_i (X cos beta + Y sin beta))
+
+with ``beta`` (``beta_wave``) the direction the waves travel towards, measured like a heading
+from north (X) towards east (Y). The draw uses ``numpy.random.default_rng(seed)``: first all
+frequency offsets, then all phases. The same parameters give the same sea in every FMU and
+every run. No FMI imports.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fmus.common.params import require_int, require_nonnegative, require_positive, require_finite
+
+G = 9.81  #: gravitational acceleration [m/s^2] (design.md section 4)
+
+
+@dataclass(frozen=True)
+class SeaStateParams:
+    """Sea-state definition shared by hull and environment (one parameter set in the wiring)."""
+
+    Hs: float = 5.0          #: significant wave height [m]
+    w0: float = 0.69         #: modal (peak) frequency [rad/s]
+    wave_seed: int = 1       #: seed of the random draw [-]
+    n_waves: int = 650       #: number of components [-]
+    dw: float = 0.01         #: bin width [rad/s]
+    beta_wave: float = 0.0   #: direction the waves travel towards, from north [rad]
+
+    def __post_init__(self):
+        require_nonnegative("Hs", self.Hs, "m")
+        require_positive("w0", self.w0, "rad/s")
+        require_int("wave_seed", self.wave_seed, lo=0)
+        require_int("n_waves", self.n_waves, lo=1)
+        require_positive("dw", self.dw, "rad/s")
+        require_finite("beta_wave", self.beta_wave, "rad")
+
+
+def mpm_spectrum(w, Hs: float, w0: float):
+    """Modified Pierson-Moskowitz spectrum S(w) [m^2 s] at frequencies ``w`` [rad/s] (paper eq. 4).
+
+    S(0) = 0. Peak at ``w0``; integral over (0, inf) equals Hs^2/16.
+    """
+    w = np.asarray(w, dtype=float)
+    A = 5.0 / 16.0 * Hs**2 * w0**4
+    B = 1.25 * w0**4
+    out = np.zeros_like(w)
+    pos = w > 0
+    wp = w[pos]
+    out[pos] = A / wp**5 * np.exp(-B / wp**4)
+    return out
+
+
+class SeaState:
+    """One realization of the long-crested sea: arrays ``omega, amp, phase, k`` of length N."""
+
+    def __init__(self, params: SeaStateParams):
+        self.params = params
+        n, dw = int(params.n_waves), float(params.dw)
+        rng = np.random.default_rng(int(params.wave_seed))
+        offsets = rng.uniform(0.0, 1.0, n)
+        self.omega = (np.arange(n) + offsets) * dw                    #: [rad/s]
+        self.phase = rng.uniform(0.0, 2.0 * np.pi, n)                  #: eps_i [rad]
+        self.amp = np.sqrt(2.0 * mpm_spectrum(self.omega, params.Hs, params.w0) * dw)  #: A_i [m]
+        self.k = self.omega**2 / G                                     #: wave number [rad/m]
+        self.cos_beta = float(np.cos(params.beta_wave))
+        self.sin_beta = float(np.sin(params.beta_wave))
+
+    def projection(self, X, Y):
+        """Distance along the wave direction, ``s = X cos beta + Y sin beta`` [m]."""
+        return np.asarray(X) * self.cos_beta + np.asarray(Y) * self.sin_beta
+
+    def phasors(self, t: float):
+        """Complex amplitudes ``A_i exp(i (w_i t + eps_i))`` at time ``t`` [m] (length N)."""
+        return self.amp * np.exp(1j * (self.omega * t + self.phase))
+
+    def elevation_along(self, s, t: float):
+        """Elevation zeta [m] at projected distances ``s`` [m] (any shape), exact sum over N."""
+        s = np.asarray(s, dtype=float)
+        c = self.phasors(t)
+        e = np.exp(-1j * np.multiply.outer(s.ravel(), self.k))       # (M, N)
+        return (e @ c).real.reshape(s.shape)
+
+    def elevation(self, X, Y, t: float):
+        """Elevation zeta(X, Y, t) [m], positive up (paper eq. 3); X, Y in NED [m]."""
+        return self.elevation_along(self.projection(X, Y), t)
+
+    def variance(self) -> float:
+        """Variance of the realized elevation, sum A_i^2 / 2 [m^2] (tends to Hs^2/16)."""
+        return float(0.5 * np.sum(self.amp**2))
