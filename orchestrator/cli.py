@@ -1,0 +1,80 @@
+"""Command line (design.md section 8): ``python -m orchestrator <command> ...``.
+
+Subcommands are looked up in :data:`COMMANDS`: name -> (``"module:function"``, help). The function
+receives the argparse subparser to add its options (``configure``) and later the parsed namespace
+(``main``): each command module defines ``add_arguments(parser)`` and ``main(args) -> int``.
+Other components add a command by adding one entry here (or calling :func:`register`); a command
+whose module does not exist yet prints "not implemented yet" and exits 2.
+
+Exit codes: 0 success, 1 simulation failed / interrupted, 2 bad input (one line on stderr).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Dict, List, Optional, Tuple
+
+from .errors import OrchestratorError
+
+#: command -> ("package.module", help); the module has add_arguments(parser) and main(args)
+COMMANDS: Dict[str, Tuple[str, str]] = {
+    "run": ("orchestrator.cmd_run", "run a wiring file"),
+    "build": ("orchestrator.cmd_build", "build the FMUs into build/fmus/"),
+    "check": ("orchestrator.cmd_check", "validate a wiring file (no simulation)"),
+    "info": ("orchestrator.cmd_info", "list an FMU's variables"),
+    "bench": ("orchestrator.bench", "benchmark the master's per-step cost"),
+    "plot": ("orchestrator.plots", "plot a results directory"),
+    "report": ("orchestrator.report", "rerun the paper's scenarios and write the report"),
+    "export-ssp": ("orchestrator.ssp_export", "export a wiring file to an SSP 1.0 archive"),
+    "sweep": ("orchestrator.campaign", "run a campaign of many runs (Dask)"),
+}
+
+
+def register(name: str, module: str, help_text: str) -> None:
+    """Add or replace a subcommand (``module`` defines add_arguments(parser) and main(args))."""
+    COMMANDS[name] = (module, help_text)
+
+
+def _load(module: str):
+    try:
+        return importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name == module:
+            return None
+        raise
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m orchestrator",
+                                     description="Co-simulation master for the ship FMUs.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name, (module, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        mod = _load(module)
+        if mod is not None and hasattr(mod, "add_arguments"):
+            mod.add_arguments(p)
+        else:
+            p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    mod = _load(COMMANDS[args.command][0])
+    if mod is None or not hasattr(mod, "main"):
+        print(f"orchestrator {args.command}: not implemented yet", file=sys.stderr)
+        return 2
+    try:
+        return int(mod.main(args) or 0)
+    except OrchestratorError as exc:
+        print(f"error: {_one_line(exc)}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return 1
+
+
+def _one_line(exc: Exception) -> str:
+    return " ".join(str(exc).split())

@@ -1,0 +1,44 @@
+"""The orchestrator's one exception hierarchy and the CLI exit codes (design.md section 8).
+
+``BadInput`` (exit 2): the wiring file, a command-line value or an FMU reference is wrong; the
+message starts with the file or component and the entry, and the CLI prints it as one line.
+``SimulationFailed`` (exit 1): an FMU failed during the run (results so far are kept).
+``Interrupted`` (exit 1): Ctrl-C during a run (results so far are kept, status ``interrupted``).
+"""
+from __future__ import annotations
+
+
+class OrchestratorError(Exception):
+    """Base class of every error the orchestrator reports to a user."""
+
+    exit_code = 1
+
+
+class BadInput(OrchestratorError):
+    """Invalid user input: wiring file, FMU reference, variable, override value (exit 2)."""
+
+    exit_code = 2
+
+
+class SimulationFailed(OrchestratorError):
+    """An FMU failed during initialization or stepping (exit 1)."""
+
+    exit_code = 1
+
+    def __init__(self, message: str, instance: str = "", time: float | None = None,
+                 step: int | None = None):
+        super().__init__(message)
+        self.instance = instance
+        self.time = time
+        self.step = step
+
+
+class Interrupted(OrchestratorError):
+    """The run was interrupted (KeyboardInterrupt) (exit 1, status ``interrupted``)."""
+
+    exit_code = 1
+
+    def __init__(self, message: str, time: float | None = None, step: int | None = None):
+        super().__init__(message)
+        self.time = time
+        self.step = step
