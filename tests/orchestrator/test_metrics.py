@@ -37,9 +37,10 @@ def test_perfect_circle_to_starboard():
 def test_lateral_drift_is_the_outward_kick():
     R = 170.0
     t, x, y, psi, t_turn = _circle_track(R=R)
-    y = y - 4.5 * np.exp(-((t - t_turn) / 0.5) ** 2)   # outward kick of 4.5 m at the execute point
+    y = y - 4.5 * np.exp(-((t - t_turn - 1.0) / 0.3) ** 2)   # outward kick of 4.5 m, 1 s after execute
     m = turning_circle_metrics(t, x, y, psi, t_turn, np.radians(25.0))
-    assert_allclose(m["lateral_drift"], 4.5, atol=0.01)   # the circle itself adds < 1 mm within 0.05 s
+    # the circle has already moved R (1 - cos(U*1s/R)) = 0.047 m towards the turn at the kick's peak
+    assert_allclose(m["lateral_drift"], 4.5 - R * (1 - np.cos(4.0 / R)), atol=0.01)
 
 
 def test_turn_to_port_on_a_rotated_approach_heading():
