@@ -1,0 +1,140 @@
+"""One FMU instance in the master: fmpy ``FMU2Slave`` plus precomputed, batched value transfer.
+
+Per step and per FMU the master makes at most one set call and one get call per variable type
+(Real, Integer, Boolean), with value-reference arrays and value buffers built once. Real outputs
+are read straight into the master's signal buffer (a contiguous slice of a numpy array, no copy);
+inputs are gathered from it with ``numpy.take`` and the connection's factor/offset applied
+vectorized. The raw FMI functions are called through ctypes with the status checked here.
+Messages the FMU logs are captured in :attr:`Instance.messages` (last 200).
+"""
+from __future__ import annotations
+
+import collections
+import ctypes
+from typing import Deque, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .model import ModelInfo
+
+_CT = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
+_NP = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
+STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+
+class Transfer:
+    """Batched set (inputs) or get (outputs) of one type: vrs, values, buffer slots."""
+
+    def __init__(self, fmu, kind: str, vtype: str, vrs: Sequence[int], slots: Sequence[int],
+                 factor: Optional[Sequence[float]] = None, offset: Optional[Sequence[float]] = None):
+        self.vtype = vtype
+        self.n = len(vrs)
+        self.vr = (ctypes.c_uint * self.n)(*vrs)
+        self.slots = np.asarray(slots, dtype=np.intp)
+        self.values = np.zeros(self.n, dtype=_NP[vtype])
+        self.ptr = self.values.ctypes.data_as(ctypes.POINTER(_CT[vtype]))
+        self.func = fmu._functions[f"fmi2{'Set' if kind == 'set' else 'Get'}{vtype}"]
+        f = np.ones(self.n) if factor is None else np.asarray(factor, dtype=float)
+        o = np.zeros(self.n) if offset is None else np.asarray(offset, dtype=float)
+        self.linear = bool(np.any(f != 1.0) or np.any(o != 0.0))
+        self.factor, self.offset = f, o
+        self.contiguous = self.n > 0 and np.array_equal(self.slots, np.arange(self.slots[0], self.slots[0] + self.n))
+
+
+class Instance:
+    """An FMU instance: lifecycle calls with captured log messages, and batched transfers."""
+
+    def __init__(self, name: str, model: ModelInfo, unzip_dir: str):
+        from fmpy.fmi2 import FMU2Slave
+        self.name = name
+        self.model = model
+        self.messages: Deque[Tuple[str, str]] = collections.deque(maxlen=200)
+        self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=unzip_dir,
+                             modelIdentifier=model.model_identifier, instanceName=name)
+        self.instantiated = False
+        self.gets: List[Transfer] = []
+        self.sets: List[Transfer] = []
+        self._callbacks = None
+
+    # ---- lifecycle ---------------------------------------------------------------------------
+    def instantiate(self) -> None:
+        from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                               fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
+        from fmpy.logging import addLoggerProxy
+
+        def logger(env, instance_name, status, category, message):
+            text = message.decode("utf-8", errors="replace") if message else ""
+            self.messages.append((STATUS[status] if 0 <= status < 6 else str(status), text))
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(ctypes.byref(cb))
+        self._callbacks = cb  # keep the C callbacks alive
+        self.fmu.instantiate(callbacks=cb, loggingOn=True)
+        self.instantiated = True
+
+    def last_error(self) -> str:
+        """The FMU's most relevant logged message (last error/discard, else the last one)."""
+        for status, text in reversed(self.messages):
+            if status in ("ERROR", "FATAL", "DISCARD", "WARNING"):
+                return text.strip()
+        return self.messages[-1][1].strip() if self.messages else "(the FMU logged nothing)"
+
+    def close(self) -> List[str]:
+        """terminate + freeInstance, whatever state the FMU is in; returns problems met."""
+        problems = []
+        if not self.instantiated:
+            return problems
+        for call in (self.fmu.terminate, self.fmu.freeInstance):
+            try:
+                call()
+            except Exception as exc:  # noqa: BLE001 - closing must go on
+                problems.append(f"{self.name}: {call.__name__}: {exc}")
+        self.instantiated = False
+        return problems
+
+    # ---- transfers -----------------------------------------------------------------------------
+    def add_get(self, vtype: str, vrs, slots) -> None:
+        if len(vrs):
+            self.gets.append(Transfer(self.fmu, "get", vtype, vrs, slots))
+
+    def add_set(self, vtype: str, vrs, slots, factor, offset) -> None:
+        if len(vrs):
+            self.sets.append(Transfer(self.fmu, "set", vtype, vrs, slots, factor, offset))
+
+    def bind_real_outputs(self, buf: np.ndarray) -> None:
+        """Let contiguous Real gets write straight into ``buf`` (no copy per step)."""
+        for tr in self.gets:
+            if tr.vtype == "Real" and tr.contiguous:
+                view = buf[tr.slots[0]:tr.slots[0] + tr.n]
+                tr.values = view
+                tr.ptr = view.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+                tr.direct = True
+
+    def push(self, buf: np.ndarray) -> int:
+        """Set all connected inputs from ``buf``; returns the worst FMI status."""
+        worst = 0
+        comp = self.fmu.component
+        for tr in self.sets:
+            if tr.vtype == "Real":
+                np.take(buf, tr.slots, out=tr.values)
+                if tr.linear:
+                    tr.values *= tr.factor
+                    tr.values += tr.offset
+            else:
+                vals = buf[tr.slots] * tr.factor + tr.offset
+                tr.values[:] = np.rint(vals) if tr.vtype == "Integer" else (vals != 0)
+            worst = max(worst, tr.func(comp, tr.vr, tr.n, tr.ptr))
+        return worst
+
+    def pull(self, buf: np.ndarray) -> int:
+        """Get all read variables into ``buf``; returns the worst FMI status."""
+        worst = 0
+        comp = self.fmu.component
+        for tr in self.gets:
+            worst = max(worst, tr.func(comp, tr.vr, tr.n, tr.ptr))
+            if not getattr(tr, "direct", False):
+                buf[tr.slots] = tr.values
+        return worst

@@ -1,0 +1,62 @@
+"""Results files: ``results.csv`` streamed during the run and ``run.json`` written at start and end.
+
+``results.csv``: header ``time,<instance>.<variable>,...``; one row per recorded step (every
+``decimate``-th communication point, starting with the start time), values with 17 significant
+digits (Booleans as 0/1). Rows are buffered and written at least once per second of wall time, and
+at the end whatever happened, so an interrupted or failed run leaves a readable file up to its last step.
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any, Dict, List
+
+import numpy as np
+
+
+class CsvRecorder:
+    """Buffer rows (time + signals) and append them to ``path`` in blocks."""
+
+    def __init__(self, path: Path, columns: List[str], block: int = 512, flush_every: float = 1.0):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.file = open(self.path, "w", newline="\n")
+        self.file.write(",".join(["time"] + columns) + "\n")
+        self.file.flush()
+        self.ncol = len(columns) + 1
+        self.rows = np.empty((block, self.ncol))
+        self.n = 0
+        self.rows_written = 0
+        self.flush_every = flush_every
+        self._last = time.perf_counter()
+        self._fmt = ",".join(["%.15g"] + ["%.17g"] * (self.ncol - 1)) + "\n"
+
+    def add(self, t: float, values: np.ndarray) -> None:
+        row = self.rows[self.n]
+        row[0] = t
+        row[1:] = values
+        self.n += 1
+        if self.n == len(self.rows) or time.perf_counter() - self._last >= self.flush_every:
+            self.flush()
+
+    def flush(self) -> None:
+        if self.n:
+            self.file.write((self._fmt * self.n) % tuple(self.rows[:self.n].ravel()))
+            self.rows_written += self.n
+            self.n = 0
+        self.file.flush()
+        self._last = time.perf_counter()
+
+    def close(self) -> None:
+        if not self.file.closed:
+            self.flush()
+            self.file.close()
+
+
+def write_run_json(path: Path, info: Dict[str, Any]) -> None:
+    """Write ``info`` as pretty JSON (atomically: a reader never sees half a file)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(info, indent=2, default=str) + "\n")
+    tmp.replace(path)

@@ -1,0 +1,159 @@
+"""``run()``: the Python API behind ``python -m orchestrator run`` (used by campaigns and reports).
+
+``run(system_or_path, ...)`` loads and validates the wiring file (building missing or stale FMUs),
+applies command-line style changes (stop time, step, algorithm, ``inst.var`` overrides), runs the
+:class:`~orchestrator.master.Master` and writes ``results.csv`` and ``run.json`` into ``out_dir``
+(default ``results/<name>/`` under the current directory). Bad input raises
+:class:`~orchestrator.errors.BadInput`; a failed or interrupted run returns a :class:`RunResult`
+with ``status`` "failed" / "interrupted" and the reason, after writing both files.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, Mapping, Optional, Union
+
+from .errors import BadInput, Interrupted, SimulationFailed
+from .graph import plan as make_plan
+from .master import Master
+from .progress import Progress
+from .recorder import CsvRecorder, write_run_json
+from .system import Experiment, System
+from .wiring import check_experiment, load_wiring
+from .wiring_checks import typed_value
+
+
+@dataclass
+class RunResult:
+    status: str                 # ok | failed | interrupted
+    out_dir: Path
+    csv: Path
+    run_json: Path
+    wall_time: float            # s
+    rtf: float                  # simulated seconds per wall-clock second
+    steps: int
+    message: str = ""
+    exit_code: int = 0
+
+
+def apply_overrides(system: System, overrides: Optional[Mapping[str, Any]]) -> System:
+    """``{"inst.var": value}`` (values typed or strings as from ``--set``) applied to parameters."""
+    for key, value in (overrides or {}).items():
+        inst, _, var = key.partition(".")
+        where = f"--set {key}"
+        if inst not in system.components or not var:
+            raise BadInput(f"{where}: unknown instance {inst!r} (known: {', '.join(system.components)})")
+        name, typed = typed_value(system.components[inst].model, var, value, f"{where}")
+        system = system.with_parameters(inst, {name: typed})
+    return system
+
+
+def _prepare(system_or_path, stop_time, step, algorithm, overrides) -> System:
+    system = system_or_path if isinstance(system_or_path, System) else load_wiring(system_or_path)
+    exp = system.experiment
+    changed = Experiment(exp.start, exp.stop if stop_time is None else stop_time,
+                         exp.step if step is None else step, algorithm or exp.algorithm)
+    if changed != exp:
+        where = f"{system.path or system.name} (command line)"
+        system = system.with_experiment(**vars(check_experiment(changed, where)))
+    return apply_overrides(system, overrides)
+
+
+def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, step=None,
+        overrides=None, algorithm=None, quiet: bool = True, plots: bool = False,
+        decimate: int = 1) -> RunResult:
+    """Run a system; see the module docstring. ``decimate``: record every N-th step."""
+    system = _prepare(system_or_path, stop_time, step, algorithm, overrides)
+    if isinstance(decimate, bool) or not isinstance(decimate, int) or decimate < 1:
+        raise BadInput(f"--decimate = {decimate!r} must be an integer >= 1")
+    out = Path(out_dir) if out_dir is not None else Path("results") / system.name
+    out.mkdir(parents=True, exist_ok=True)
+    info = _run_info(system, out, decimate, overrides)
+    write_run_json(out / "run.json", info)
+    result = _execute(system, out, info, decimate, quiet)
+    if plots and result.status == "ok":
+        info["plots"] = _plots(out)
+        write_run_json(out / "run.json", info)
+    return result
+
+
+def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, quiet: bool) -> RunResult:
+    exp = system.experiment
+    n = exp.n_steps
+    rec = CsvRecorder(out / "results.csv", system.columns())
+    status, message, k, t, error = "ok", "", 0, exp.start, None
+    wall0 = time.perf_counter()
+    bar = Progress(exp.start, exp.start + n * exp.step, enabled=not quiet and sys.stderr.isatty())
+    master = Master(system, make_plan(system))
+    try:
+        with master:
+            master.initialize()
+            buf, idx = master.buf, master.record_idx
+            rec.add(t, buf[idx])
+            for k in range(n):
+                t = master.step(k)
+                if (k + 1) % decimate == 0:
+                    rec.add(t, buf[idx])
+                bar.update(t, time.perf_counter() - wall0)
+            k = n
+    except SimulationFailed as exc:
+        status, message, error = "failed", str(exc), exc
+        info["where"] = {"instance": exc.instance, "time": exc.time, "step": k}
+    except KeyboardInterrupt:
+        status, message = "interrupted", f"interrupted by the user at t={t:g}"
+        error = Interrupted(message, t, k)
+        info["where"] = {"instance": None, "time": t, "step": k}
+    except BadInput as exc:
+        status, message = "failed", str(exc)
+        info["where"] = {"instance": None, "time": exp.start, "step": 0}
+        error = exc
+    finally:
+        bar.close()
+        rec.close()
+        wall = time.perf_counter() - wall0
+        sim = k * exp.step
+        info.update(status=status, message=message, wall_time_s=wall, steps=k, sim_time_s=sim,
+                    rows=rec.rows_written, rtf=sim / wall if wall > 0 else None,
+                    close_problems=master.close_problems,
+                    finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+        if status == "interrupted" and error is None:
+            info["status"] = "interrupted"
+        write_run_json(out / "run.json", info)
+    if isinstance(error, BadInput):
+        raise error
+    return RunResult(status, out, out / "results.csv", out / "run.json", wall,
+                     info["rtf"] or 0.0, k, message, 0 if status == "ok" else 1)
+
+
+def _run_info(system: System, out: Path, decimate: int, overrides) -> Dict[str, Any]:
+    exp = system.experiment
+    plan = make_plan(system)
+    return {
+        "name": system.name, "status": "running", "message": "",
+        "wiring": {"path": str(system.path) if system.path else None, "sha256": system.sha256},
+        "algorithm": exp.algorithm, "start": exp.start, "stop": exp.stop, "step": exp.step,
+        "n_steps": exp.n_steps, "decimate": decimate, "order": list(plan.order),
+        "warnings": list(plan.warnings),
+        "fmus": {n: {"fmu": c.fmu, "path": str(c.path), "guid": c.model.guid}
+                 for n, c in system.components.items()},
+        "parameters": {n: c.parameters for n, c in system.components.items()},
+        "overrides": dict(overrides or {}), "columns": len(system.record),
+        "csv": str(out / "results.csv"),
+        "started_at": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+    }
+
+
+def _plots(out: Path) -> str:
+    """Call orchestrator.plots.plot_results(out) if that module exists; never fail the run."""
+    try:
+        from . import plots  # type: ignore[attr-defined]
+    except ImportError:
+        return "skipped (orchestrator.plots not available)"
+    try:
+        plots.plot_results(out)
+        return "ok"
+    except Exception as exc:  # noqa: BLE001 - plotting must not fail a finished run
+        return f"failed: {type(exc).__name__}: {exc}"
