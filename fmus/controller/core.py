@@ -1,0 +1,85 @@
+"""The controller as one object: mode dispatch, controller state, all outputs (design.md section 5).
+
+``ControllerCore`` bundles the validated parameters (:class:`ControllerParams`), the nominal
+reduced-order model, the desired trajectory and the controller state: the integrals of the
+measured body velocities (int u, int v, int r) [m, m, rad], initialized from the measured
+(x, y, psi) at the start (so the paper's initial error is (1 - 0, 9 - 10, 0)) and advanced with
+the trapezoid rule between the previous and the current measured velocities.
+
+Modes: ``"smc"`` (sliding-mode track keeping, smc.py, then allocation.py) and
+``"turning_circle"`` (open-loop commands, manoeuvre.py). In both modes the desired trajectory,
+the NED errors and the sliding variables are reported. Outputs (docs/interfaces.md):
+F_th_cmd F_sway_cmd f_L_cmd [N], delta_cmd [rad], e_x e_y [m] and e_psi [rad] (NED errors
+x - x_d, y - y_d, wrap(psi - psi_d), the same in both formulations), s_1 s_2 s_3, and
+x_d y_d psi_d u_d v_d r_d. No FMI imports.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict
+
+import numpy as np
+
+from fmus.common.kinematics import wrap_angle
+from fmus.common.params import require_choice
+
+from .allocation import AllocationParams, allocate
+from .manoeuvre import TurningCircleParams, turning_commands
+from .nominal import NominalParams, ReducedOrderModel
+from .smc import SmcParams, control_law
+from .trajectory import TrajectoryParams, desired
+
+MODES = ("smc", "turning_circle")
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """All controller parameters, each part validated by its own dataclass."""
+
+    mode: str = "smc"
+    smc: SmcParams = field(default_factory=SmcParams)
+    trajectory: TrajectoryParams = field(default_factory=TrajectoryParams)
+    nominal: NominalParams = field(default_factory=NominalParams)
+    allocation: AllocationParams = field(default_factory=AllocationParams)
+    turning: TurningCircleParams = field(default_factory=TurningCircleParams)
+
+    def __post_init__(self):
+        require_choice("mode", self.mode, MODES)
+
+
+class ControllerCore:
+    """Stateful controller: ``reset`` at the start, ``advance`` per step, ``outputs`` at any instant."""
+
+    def __init__(self, params: ControllerParams):
+        self.params = params
+        self.model = ReducedOrderModel(params.nominal)
+        self.integrals = np.zeros(3)
+        self._nu_prev = np.zeros(3)
+
+    def reset(self, pose, nu) -> None:
+        """Start values: integrals = measured (x, y, psi) [m, m, rad]; remember nu [m/s, rad/s]."""
+        self.integrals = np.array(pose, dtype=float)
+        self._nu_prev = np.array(nu, dtype=float)
+
+    def advance(self, h: float, nu) -> None:
+        """Trapezoid update of the integrals over a step h [s] ending at the measured nu."""
+        nu = np.asarray(nu, dtype=float)
+        self.integrals = self.integrals + 0.5 * h * (self._nu_prev + nu)
+        self._nu_prev = nu.copy()
+
+    def outputs(self, t: float, pose, nu) -> Dict[str, float]:
+        """Every FMU output at time t [s] from the measured pose (x, y, psi) and nu (u, v, r)."""
+        pose = np.asarray(pose, dtype=float)
+        des = desired(self.params.trajectory, t)
+        law = control_law(self.model, self.params.smc, des, (self.integrals, pose, nu))
+        if self.params.mode == "smc":
+            cmd, delta = allocate(self.params.allocation, law.tau), 0.0
+        else:
+            cmd, delta = turning_commands(self.params.turning, t)
+        e = pose - des.p
+        out = {"F_th_cmd": cmd.F_th, "F_sway_cmd": cmd.F_sway, "f_L_cmd": cmd.f_L,
+               "delta_cmd": delta, "e_x": e[0], "e_y": e[1], "e_psi": float(wrap_angle(e[2]))}
+        out.update({f"s_{i + 1}": law.s[i] for i in range(3)})
+        out.update(zip(("x_d", "y_d", "psi_d"), des.p))
+        out.update(zip(("u_d", "v_d", "r_d"), des.nu))
+        return {k: float(v) for k, v in out.items()}

@@ -1,0 +1,134 @@
+"""Sliding-mode track-keeping law on the reduced-order model (paper eqs 21-23; Slotine & Li 1991, ch. 7).
+
+For each DOF i = 1..3 (surge, sway, yaw) with tracking error e_i::
+
+    s_i = e_i' + lambda_i e_i                                    (paper eq. 21)
+    a_i = a_i,eq - k_i sat(s_i / Phi_i),  k_i = F_i + eta_i          (paper eq. 22, boundary layer)
+    tau_c = M_hat a + (C_hat(nu) + D_hat) nu                        (nominal model, nominal.py)
+
+``a`` is the commanded body acceleration nu'; ``a_eq`` makes s' = 0 on the nominal model. This
+is the paper's u_i = u_i,eq - g_i^-1 k_i sat(s_i/Phi_i) with u = tau_c and g_i^-1 the nominal
+inertia (exactly so when A26 = 0; with A26 != 0 M_hat decouples the DOFs). If the true plant
+is nu' = f_hat + M_hat^-1 tau + d with |d_i| <= F_i, then outside the boundary layer
+(1/2) d(s_i^2)/dt <= -eta_i |s_i| (paper eq. 23): the layer |s_i| <= Phi_i is reached within
+t_reach <= (|s_i(0)| - Phi_i)/eta_i and never left; inside it |e_i| -> <= Phi_i/lambda_i.
+
+Two formulations of e (docs/controller.md):
+
+* ``"paper"``: e = (int u - X_d, int v - Y_d, int r - psi_d) with the integrals of the body
+  velocities kept by the controller (initialized from the measured x, y, psi). Then
+  e' = nu - p_d', e'' = nu' - p_d'', and a_eq = p_d'' - lambda e'. Valid only while psi stays
+  near 0 (the integrals of body velocities are NED positions only then).
+* ``"ned"`` (default): e_12 = R(psi)^T (p - p_d) (NED position error in body axes), e_3 =
+  wrap(psi - psi_d). With w = R^T p_d' and S = [[0, -1], [1, 0]]:
+  e_12' = nu_12 - w - r S e_12,
+  e_12'' = nu_12' + r S w - R^T p_d'' - r' S e_12 - r S e_12'.
+  r' is taken as the commanded a_3 (computed first), which makes the law exact on the nominal
+  model; the error of r' then enters the surge/sway bounds multiplied by |e_12|.
+
+Units: lambda [1/s]; s, Phi in m/s, m/s, rad/s (the paper quotes Phi as 0.1 m, 0.1 m,
+0.01 rad: inside the layer |e_i| <= Phi_i/lambda_i, i.e. at most Phi_i in m, m, rad for
+lambda_i >= 1/s); eta, F in m/s^2, m/s^2, rad/s^2. No FMI imports.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple, Tuple
+
+import numpy as np
+
+from fmus.common.kinematics import wrap_angle
+from fmus.common.params import ParameterError, require_choice, require_nonnegative, require_positive
+
+from .nominal import ReducedOrderModel
+from .trajectory import Desired
+
+FORMULATIONS = ("paper", "ned")
+_S = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class SmcParams:
+    """Gains of the sliding-mode law, one entry per DOF (surge, sway, yaw)."""
+
+    lambdas: Tuple[float, float, float] = (1.0, 1.0, 1.0)   #: surface slopes [1/s]
+    Phis: Tuple[float, float, float] = (0.1, 0.1, 0.01)     #: boundary layers [m/s, m/s, rad/s]
+    etas: Tuple[float, float, float] = (0.5, 0.5, 0.05)     #: reaching rates [m/s^2, m/s^2, rad/s^2]
+    Fs: Tuple[float, float, float] = (1.4, 0.1, 0.02)       #: uncertainty bounds [m/s^2, ..., rad/s^2]
+    formulation: str = "ned"
+
+    def __post_init__(self):
+        units = (("m/s", "m/s", "rad/s"), ("m/s^2", "m/s^2", "rad/s^2"))
+        for name in ("lambdas", "Phis", "etas", "Fs"):
+            vals = getattr(self, name)
+            if len(vals) != 3:
+                raise ParameterError(name, vals, "must have 3 entries (surge, sway, yaw)")
+        for i in range(3):
+            require_positive(f"lambda_{i + 1}", self.lambdas[i], "1/s")
+            require_positive(f"Phi_{i + 1}", self.Phis[i], units[0][i])
+            require_nonnegative(f"eta_{i + 1}", self.etas[i], units[1][i])
+            require_nonnegative(f"F_{i + 1}", self.Fs[i], units[1][i])
+        require_choice("formulation", self.formulation, FORMULATIONS)
+
+    @property
+    def k(self) -> np.ndarray:
+        """Switching gains k_i = F_i + eta_i [m/s^2, m/s^2, rad/s^2]."""
+        return np.asarray(self.Fs, dtype=float) + np.asarray(self.etas, dtype=float)
+
+
+class LawOutput(NamedTuple):
+    """Result of one evaluation of the control law."""
+
+    tau: np.ndarray     #: commanded generalized force (X_c, Y_c, N_c) [N, N, N m]
+    accel: np.ndarray   #: commanded body acceleration a [m/s^2, m/s^2, rad/s^2]
+    e: np.ndarray       #: tracking errors of the formulation [m, m, rad]
+    e_dot: np.ndarray   #: their time derivatives [m/s, m/s, rad/s]
+    s: np.ndarray       #: sliding variables [m/s, m/s, rad/s]
+
+
+def sat(x):
+    """Saturation function: x clipped to [-1, 1]."""
+    return np.clip(x, -1.0, 1.0)
+
+
+def _paper(smc: SmcParams, des: Desired, integrals: np.ndarray, nu: np.ndarray):
+    lam = np.asarray(smc.lambdas)
+    e = integrals - des.p
+    e_dot = nu - des.p_dot
+    s = e_dot + lam * e
+    a = des.p_ddot - lam * e_dot - smc.k * sat(s / np.asarray(smc.Phis))
+    return a, e, e_dot, s
+
+
+def _ned(smc: SmcParams, des: Desired, pose: np.ndarray, nu: np.ndarray):
+    lam, k, Phi = np.asarray(smc.lambdas), smc.k, np.asarray(smc.Phis)
+    psi, r = pose[2], nu[2]
+    c, sn = math.cos(psi), math.sin(psi)
+    RT = np.array([[c, sn], [-sn, c]])
+    e12 = RT @ (pose[:2] - des.p[:2])
+    w = RT @ des.p_dot[:2]
+    e12_dot = nu[:2] - w - r * (_S @ e12)
+    e3 = float(wrap_angle(psi - des.p[2]))
+    e3_dot = r - des.p_dot[2]
+    s = np.array([*(e12_dot + lam[:2] * e12), e3_dot + lam[2] * e3])
+    sw = -k * sat(s / Phi)
+    a3 = des.p_ddot[2] - lam[2] * e3_dot + sw[2]
+    a12 = (-r * (_S @ w) + RT @ des.p_ddot[:2] + a3 * (_S @ e12) + r * (_S @ e12_dot)
+           - lam[:2] * e12_dot + sw[:2])
+    return np.array([*a12, a3]), np.array([*e12, e3]), np.array([*e12_dot, e3_dot]), s
+
+
+def control_law(model: ReducedOrderModel, smc: SmcParams, des: Desired,
+                state: Tuple[np.ndarray, np.ndarray, np.ndarray]) -> LawOutput:
+    """Evaluate the SMC at one instant.
+
+    ``state = (integrals, pose, nu)``: the controller's integrals of (u, v, r) [m, m, rad], the
+    measured NED pose (x, y, psi) [m, m, rad] and body velocities (u, v, r) [m/s, m/s, rad/s].
+    """
+    integrals, pose, nu = (np.asarray(v, dtype=float) for v in state)
+    if smc.formulation == "paper":
+        a, e, e_dot, s = _paper(smc, des, integrals, nu)
+    else:
+        a, e, e_dot, s = _ned(smc, des, pose, nu)
+    return LawOutput(model.force_for(nu, a), a, e, e_dot, s)
