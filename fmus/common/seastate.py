@@ -100,3 +100,36 @@ class SeaState:
     def variance(self) -> float:
         """Variance of the realized elevation, sum A_i^2 / 2 [m^2] (tends to Hs^2/16)."""
         return float(0.5 * np.sum(self.amp**2))
+
+
+class ElevationGrid:
+    """Fast zeta(s, t) of a long-crested sea: exact sums on a uniform 1-D grid, linear in between.
+
+    Added for the hull's hydrostatics (docs/hull.md). Nodes are ``s_min + j h``, j = 0..n-1, in the
+    projected coordinate ``s = X cos beta + Y sin beta`` [m]. With ``theta_i = w_i t + eps_i - k_i s_min``
+    the node values are ``zeta_j = sum_i A_i (cos theta_i cos(k_i j h) + sin theta_i sin(k_i j h))``,
+    one real matrix-vector product with the precomputed ``[cos(k j h) | sin(k j h)]`` (n x 2N).
+    A window offset ``s_min`` is a per-component phase, so the grid follows the ship at no cost.
+    Between nodes the elevation is interpolated linearly: the error of a component is at most
+    ``A_i (k_i h)^2 / 8``; the total is measured in tests/unit/hull/test_wavegrid.py.
+    """
+
+    def __init__(self, sea: SeaState, h: float, n_nodes: int):
+        self.sea, self.h, self.n = sea, float(h), int(n_nodes)
+        kjh = np.multiply.outer(np.arange(self.n) * self.h, sea.k)
+        self._CS = np.ascontiguousarray(np.hstack([np.cos(kjh), np.sin(kjh)]))
+        self._buf = np.empty(2 * sea.k.size)
+
+    def nodes(self, t: float, s_min: float) -> np.ndarray:
+        """Exact elevations [m] at the nodes ``s_min + j h`` at time ``t`` [s] (length n)."""
+        sea = self.sea
+        theta = sea.omega * t + sea.phase - sea.k * s_min
+        n = sea.k.size
+        self._buf[:n] = sea.amp * np.cos(theta)
+        self._buf[n:] = sea.amp * np.sin(theta)
+        return self._CS @ self._buf
+
+    def along(self, s, t: float, s_min: float) -> np.ndarray:
+        """Interpolated elevation [m] at ``s`` [m] (inside the window) using the nodes at ``s_min``."""
+        z = self.nodes(t, s_min)
+        return np.interp(s, s_min + self.h * np.arange(self.n), z)

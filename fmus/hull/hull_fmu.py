@@ -1,0 +1,127 @@
+"""FMU wrapper of the hull (class ``Hull``; docs/interfaces.md "hull"; docs/hull.md).
+
+Thin: declares the variables, builds ``HullModel`` from the parameters at initialization, holds
+the inputs over a step and copies the state out. Outputs are states, so no direct feedthrough.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fmus.common.fmi_slave import ShipSlave
+from fmus.common.params import ParameterError, require_choice, require_nonnegative
+from fmus.common.seastate import SeaStateParams
+from fmus.hull.blockmesh import BlockMeshParams
+from fmus.hull.model import HullModel
+from fmus.hull.params import DAMPING_NAMES, HullParams, Z_G_DEFAULT, initial_state
+from fmus.hull.radiation import load_hydro
+
+AXES = ("X", "Y", "Z", "K", "M", "N")
+STATES = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+STATE_DOC = ("north position of o", "east position of o", "down position of o", "roll angle",
+             "pitch angle", "yaw angle (heading)", "surge velocity", "sway velocity",
+             "heave velocity", "roll rate", "pitch rate", "yaw rate")
+STATE_UNIT = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
+FORCE_UNIT = ("N", "N", "N", "N.m", "N.m", "N.m")
+SOURCES = {"env": "environment force (input)", "act": "actuator force (input)"}
+LOGGED = {"restoring": "restoring (buoyancy + weight) force", "radiation": "radiation memory force",
+          "damping": "linear damping force"}
+
+
+class Hull(ShipSlave):
+    """Barge hull: 6-DOF (or 3-DOF) rigid body with nonlinear hydrostatics and radiation memory."""
+
+    direct_feedthrough = False
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        d = HullParams()
+        self.declare("mode", "parameter", "6dof", "model: '6dof' or '3dof' (surge, sway, yaw) [-]")
+        for n, doc, u in zip(STATES, STATE_DOC, STATE_UNIT):
+            self.declare(n + "_init", "parameter", 0.0, f"initial {doc} [{u}]")
+        s = SeaStateParams()
+        self.declare("Hs", "parameter", s.Hs, "significant wave height [m]")
+        self.declare("w0", "parameter", s.w0, "modal wave frequency [rad/s]")
+        self.declare("wave_seed", "parameter", s.wave_seed, "seed of the sea-state draw [-]")
+        self.declare("n_waves", "parameter", s.n_waves, "number of wave components [-]")
+        self.declare("dw", "parameter", s.dw, "wave frequency bin width [rad/s]")
+        self.declare("beta_wave", "parameter", s.beta_wave, "direction waves travel towards, from north [rad]")
+        self.declare("m", "parameter", d.m, "mass [kg]")
+        self.declare("x_G", "parameter", d.x_G, "centre of gravity, body x from o [m]")
+        self.declare("z_G", "parameter", Z_G_DEFAULT, "centre of gravity, body z from o (down) [m]")
+        self.declare("k_xx", "parameter", d.k_xx, "roll radius of gyration about G [m]")
+        self.declare("k_yy", "parameter", d.k_yy, "pitch radius of gyration about G [m]")
+        self.declare("k_zz", "parameter", d.k_zz, "yaw radius of gyration about G [m]")
+        for n, b in zip(DAMPING_NAMES, d.damping):
+            self.declare(n, "parameter", b, f"linear damping coefficient {n} [1/s]")
+        mp = BlockMeshParams()
+        self.declare("draft", "parameter", mp.draft, "design draft, keel to calm waterline at o [m]")
+        self.declare("block_dx", "parameter", mp.block_dx, "hydrostatic block length [m]")
+        self.declare("block_dy", "parameter", mp.block_dy, "hydrostatic block width [m]")
+        self.declare("block_dz", "parameter", mp.block_dz, "hydrostatic block height [m]")
+        self.declare("grid_dx", "parameter", d.grid_dx, "node spacing of the wave-elevation grid [m]")
+        self.declare("T_f", "parameter", d.T_f, "time constant of the moving average of nu [s]")
+        self.declare("radiation", "parameter", "auto",
+                     "radiation data: 'auto', 'database' (required) or 'none' [-]")
+        self.declare("method", "parameter", d.method, "integrator: 'rk4' or 'heun' [-]")
+        self.declare("n_sub", "parameter", d.n_sub, "internal sub-steps per step (if dt_sub = 0) [-]")
+        self.declare("dt_sub", "parameter", 0.0, "internal sub-step, 0: use n_sub [s]")
+        for src, doc in SOURCES.items():
+            for a, u in zip(AXES, FORCE_UNIT):
+                self.declare(f"{a}_{src}", "input", 0.0, f"{doc} {a}, body axes about o [{u}]")
+        for n, doc, u in zip(STATES, STATE_DOC, STATE_UNIT):
+            self.declare(n, "output", 0.0, f"{doc} [{u}]")
+        for src, doc in LOGGED.items():
+            for a, u in zip(AXES, FORCE_UNIT):
+                self.declare(f"{a}_{src}", "output", 0.0, f"{doc} {a}, body axes about o [{u}]")
+        self.state = None
+
+    # ---- ShipSlave hooks ---------------------------------------------------------------------
+    def setup_model(self):
+        mesh = BlockMeshParams(block_dx=self.block_dx, block_dy=self.block_dy,
+                               block_dz=self.block_dz, draft=self.draft)
+        params = HullParams(mode=self.mode, m=self.m, x_G=self.x_G, z_G=self.z_G, k_xx=self.k_xx,
+                            k_yy=self.k_yy, k_zz=self.k_zz,
+                            damping=tuple(getattr(self, n) for n in DAMPING_NAMES), T_f=self.T_f,
+                            n_sub=self.n_sub, method=self.method, grid_dx=self.grid_dx, mesh=mesh)
+        require_nonnegative("dt_sub", self.dt_sub, "s")
+        sea = SeaStateParams(Hs=self.Hs, w0=self.w0, wave_seed=self.wave_seed,
+                             n_waves=self.n_waves, dw=self.dw, beta_wave=self.beta_wave)
+        require_choice("radiation", self.radiation, ("auto", "database", "none"))
+        hydro = load_hydro(self.radiation)
+        if hydro.source != "database":
+            self.log(f"{self.instance_name}: radiation data: {hydro.source}")
+        self.model = HullModel(params, sea, hydro)
+        self.state = self.model.initial(initial_state([getattr(self, n + "_init") for n in STATES]))
+        self._t_out = None
+
+    def _n_sub(self, h: float) -> int:
+        """Sub-steps for communication step ``h``; dt_sub > h is refused (first do_step)."""
+        if self.dt_sub == 0.0:
+            return self.model.params.n_sub
+        if self.dt_sub > h * (1 + 1e-12):
+            raise ParameterError("dt_sub", self.dt_sub, f"must be <= the communication step {h:g} [s]")
+        return max(1, math.ceil(h / self.dt_sub - 1e-9))
+
+    def _times(self, t: float, h: float):
+        """(start, end) of the step as t0 + k h from the step counter (the master's t otherwise)."""
+        k = self._step_index
+        tk = self._t0 + k * h
+        if abs(tk - t) <= 1e-9 * max(1.0, abs(t)):
+            return tk, self._t0 + (k + 1) * h
+        return t, t + h
+
+    def advance(self, t: float, h: float):
+        tau = np.array([getattr(self, f"{a}_{s}") for s in SOURCES for a in AXES]).reshape(2, 6).sum(0)
+        t_start, self._t_out = self._times(t, h)
+        self.state = self.model.step(t_start, h, self.state, tau, self._n_sub(h))
+
+    def compute_outputs(self, t: float):
+        t = self._t_out if self._t_out is not None else t
+        x = self.state
+        for i, n in enumerate(STATES):
+            setattr(self, n, float(x[i]))
+        for src, f in self.model.forces(t, x).items():
+            for a, v in zip(AXES, f):
+                setattr(self, f"{a}_{src}", float(v))

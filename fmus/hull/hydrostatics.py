@@ -1,0 +1,135 @@
+"""Fast nonlinear restoring force: the block mesh summed per column in closed form (design.md s. 4).
+
+The paper's sum (eq. 9, ``blockmesh.submerged_direct``) costs 32000 blocks x 650 components per
+evaluation. Two exact-or-nearly-exact shortcuts make it ~1000x cheaper (accuracy: docs/hull.md,
+tests/unit/hull/test_hydrostatics_fast.py):
+
+1. Columns. The blocks of one column share (x_b, y_b); their NED centroids lie on a straight line,
+   so with the surface elevation ``zeta*`` taken where the column pierces the surface the depth
+   is linear in the block index j: ``d_j = D0 - R22 dz j`` and ``sigma_j = clip(a + b j, 0, 1)``
+   with ``a = D0/dz + 1/2``, ``b = -R22``. The sums ``sum sigma_j`` and ``sum j sigma_j`` of a
+   clipped linear ramp over j = 0..n-1 have closed forms (fully wet part + partial part), so a
+   column costs O(1). ``zeta*`` comes from a fixed-point iteration on the piercing point (2 passes).
+2. Long-crested sea. zeta depends on ``s = X cos(beta) + Y sin(beta)`` only; it is computed exactly
+   on a 1-D grid following the ship (``seastate.ElevationGrid``) and interpolated linearly.
+
+Forces: buoyancy ``rho g V_sub`` up (NED) at the centre of buoyancy, weight ``m g`` down at G,
+both expressed in body axes about o: ``tau = [f; r x f]`` summed (paper eqs 10-11).
+No FMI imports.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fmus.common.seastate import ElevationGrid, SeaState
+from fmus.hull.blockmesh import BlockMesh
+
+
+def _q(n):
+    """sum_{j=0}^{n} j^2 (n may be -1 or any float-valued integer array)."""
+    return n * (n + 1.0) * (2.0 * n + 1.0) / 6.0
+
+
+def ramp_sums(a, b, n: int):
+    """Closed-form ``S0 = sum_j clip(a + b j, 0, 1)`` and ``S1 = sum_j j clip(a + b j, 0, 1)``.
+
+    Sums over j = 0..n-1; ``a``, ``b`` arrays of one shape (any sign of b; b = 0 allowed).
+    """
+    a = np.asarray(a, float)
+    b = np.asarray(b, float)
+    flip = b > 0
+    a_ = np.where(flip, a + b * (n - 1), a)            # mirror j -> n-1-j makes the ramp decreasing
+    c = np.maximum(np.abs(b), 1e-300)                  # slope magnitude, ramp a_ - c j
+    jf = np.floor(np.clip((a_ - 1.0) / c, -1.0, n - 1.0))          # last fully wet index
+    jw = np.clip(np.ceil(np.clip(a_ / c, -1.0, float(n))) - 1.0, -1.0, n - 1.0)  # last wet index
+    jw = np.maximum(jw, jf)
+    npart = jw - jf
+    sj = 0.5 * (jf + 1.0 + jw) * npart
+    sj2 = _q(jw) - _q(jf)
+    s0 = (jf + 1.0) + a_ * npart - c * sj
+    s1 = 0.5 * jf * (jf + 1.0) + a_ * sj - c * sj2
+    s1 = np.where(flip, (n - 1) * s0 - s1, s1)
+    return s0, s1
+
+
+def restoring_from_buoyancy(V: float, r_B, R: np.ndarray, weight: tuple) -> np.ndarray:
+    """Restoring generalized force (6,) [N, N m] in body axes about o (paper eqs 10-11).
+
+    ``weight = (m, r_G, rho, g)``: buoyancy ``rho g V`` acts up at ``r_B``, ``m g`` down at ``r_G``.
+    """
+    m, r_G, rho, g = weight
+    down = R[2]                                    # NED unit vector z expressed in body axes
+    f_b = -rho * g * V * down
+    f_w = m * g * down
+    tau = np.empty(6)
+    tau[:3] = f_b + f_w
+    tau[3:] = np.cross(r_B, f_b) + np.cross(r_G, f_w)
+    return tau
+
+
+class ColumnHydrostatics:
+    """V_sub and centre of buoyancy of the block mesh by columns, in calm water or waves."""
+
+    def __init__(self, mesh: BlockMesh, sea: SeaState | None, grid_dx: float = 0.5,
+                 n_iter: int = 2):
+        self.mesh = mesh
+        p = mesh.params
+        self.sea = sea if (sea is not None and np.any(sea.amp > 0)) else None
+        self.n_iter = int(n_iter)
+        self.h = float(grid_dx)
+        # half extent of the hull in any horizontal direction, plus a margin of two nodes
+        self._half = 0.5 * math.hypot(p.length, p.beam) + p.depth + 2.0 * self.h
+        if self.sea is not None:
+            n_nodes = int(math.ceil(2.0 * self._half / self.h)) + 4
+            self.grid = ElevationGrid(self.sea, self.h, n_nodes)
+        self._cache = {}
+
+    # ---- wave surface ----------------------------------------------------------------------
+    def _nodes(self, t: float, s_c: float):
+        """Grid start and node values covering the hull around projected position ``s_c``."""
+        q = 4.0 * self.h
+        s_min = math.floor((s_c - self._half) / q) * q
+        key = (t, s_min)
+        z = self._cache.get(key)
+        if z is None:
+            if len(self._cache) > 8:
+                self._cache.clear()
+            z = self.grid.nodes(t, s_min)
+            self._cache[key] = z
+        return s_min, z
+
+    def _zeta_star(self, R, pos, t, h0):
+        """Surface elevation [m] where each column pierces it (fixed-point iteration)."""
+        sea, mesh = self.sea, self.mesh
+        cb, sb = sea.cos_beta, sea.sin_beta
+        a_col = (cb * R[0, 0] + sb * R[1, 0]) * mesh.col_x + (cb * R[0, 1] + sb * R[1, 1]) * mesh.col_y
+        s_o = cb * pos[0] + sb * pos[1]
+        bz = cb * R[0, 2] + sb * R[1, 2]
+        s_min, z_nodes = self._nodes(t, s_o)
+        nodes_s = s_min + self.h * np.arange(z_nodes.size)
+        z_lo, z_hi = mesh.params.draft - mesh.params.depth, mesh.params.draft
+        r22 = R[2, 2] if abs(R[2, 2]) > 1e-9 else 1e-9
+        zc = np.zeros_like(a_col)                     # start: body z = 0 (calm waterline)
+        zeta = np.interp(s_o + a_col, nodes_s, z_nodes)
+        for _ in range(self.n_iter):
+            zc = np.clip(-(h0 + zeta) / r22, z_lo, z_hi)
+            zeta = np.interp(s_o + a_col + bz * zc, nodes_s, z_nodes)
+        return zeta
+
+    # ---- volume and centre -----------------------------------------------------------------
+    def submerged(self, R: np.ndarray, pos, t: float):
+        """V_sub [m^3] and centre of buoyancy r_B (3,) [m, body axes] at pose (R, pos), time t."""
+        mesh = self.mesh
+        h0 = pos[2] + R[2, 0] * mesh.col_x + R[2, 1] * mesh.col_y    # NED depth of column at z=0
+        zeta = 0.0 if self.sea is None else self._zeta_star(R, pos, t, h0)
+        d0 = h0 + R[2, 2] * mesh.z[0] + zeta                          # depth of keel-block centroid
+        s0, s1 = ramp_sums(d0 / mesh.dz + 0.5, np.full(d0.shape, -R[2, 2]), mesh.nz)
+        S = float(s0.sum())
+        if S <= 0.0:
+            return 0.0, np.zeros(3)
+        mx = float(s0 @ mesh.col_x)
+        my = float(s0 @ mesh.col_y)
+        mz = mesh.z[0] * S - mesh.dz * float(s1.sum())
+        return S * mesh.v_block, np.array([mx, my, mz]) / S

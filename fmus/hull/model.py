@@ -1,0 +1,146 @@
+"""The hull: 6-DOF rigid body in the Cummins form with a 3-DOF reduced-order mode (design.md s. 4).
+
+Equations (paper eqs 1-2, 5-11; Fossen 2011), about o in body axes::
+
+    eta'  = J(eta) nu                                   (zyx Euler angles)
+    (M_RB + A_inf) nu' = tau_ext + tau_res(eta, t) - mu - D nu - C_RB(nu) nu
+    x_r'  = A_r x_r + B_r (nu - nu_avg),   mu = C_r x_r  (radiation memory, radiation.py)
+    nu_avg' = (nu - nu_avg) / T_f                        (forgetting-factor moving average)
+
+``tau_ext = tau_env + tau_act`` (inputs), ``tau_res`` the nonlinear restoring force of the block
+mesh (hydrostatics.py). As in the paper only C_RB appears (no added-mass Coriolis C_A(nu)):
+docs/hull.md. State vector ``x = [eta (6), nu (6), nu_avg (6), x_r (n)]``.
+
+3-DOF mode: heave, roll, pitch and their rates are held at zero (rows 2, 3, 4 are constrained),
+so the surge/sway/yaw rows use the 3x3 sub-matrix of M_RB + A_inf; restoring is not evaluated
+(with zero heel and trim it has no surge, sway or yaw component) and only memory entries between
+surge, sway and yaw are kept. This equals the 6-DOF equations with those DOFs held by constraint
+forces (tests/unit/hull/test_model.py). No FMI imports.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fmus.common import vessel
+from fmus.common.integrators import METHODS
+from fmus.common.kinematics import euler_rate_matrix, rotation_zyx
+from fmus.common.seastate import SeaState, SeaStateParams
+from fmus.hull.blockmesh import BlockMesh
+from fmus.hull.hydrostatics import ColumnHydrostatics, restoring_from_buoyancy
+from fmus.hull.params import DOF3, HullParams
+from fmus.hull.radiation import HydroCoefficients, RadiationMemory
+
+MAX_ANGLE = math.radians(80.0)   #: |phi|, |theta| beyond this: the state has diverged [rad]
+MAX_SPEED = 100.0                #: |u|, |v|, |w| beyond this [m/s]
+MAX_RATE = 5.0                   #: |p|, |q|, |r| beyond this [rad/s]
+
+
+class DivergenceError(FloatingPointError):
+    """The hull state left the physically meaningful range (the message says which)."""
+
+
+def coriolis_times_nu(M: np.ndarray, nu: np.ndarray) -> np.ndarray:
+    """C(nu) nu for C of rigid_body.coriolis_matrix: ``[w x a; v x a + w x b]``, (a, b) = M nu."""
+    ab = M @ nu
+    a, b = ab[:3], ab[3:]
+    v, w = nu[:3], nu[3:]
+    return np.concatenate([np.cross(w, a), np.cross(v, a) + np.cross(w, b)])
+
+
+class HullModel:
+    """Derivatives, restoring force and fixed-step integration of the hull state."""
+
+    def __init__(self, params: HullParams = HullParams(), sea: SeaStateParams = SeaStateParams(),
+                 hydro: HydroCoefficients = HydroCoefficients()):
+        self.params = params
+        self.three_dof = params.mode == "3dof"
+        self.M_RB = params.mass_matrix()
+        self.A_inf = np.asarray(hydro.A_inf, float)
+        self.M = self.M_RB + self.A_inf
+        self.D = params.damping_matrix()
+        dofs = DOF3 if self.three_dof else tuple(range(6))
+        self.mask = np.zeros(6)
+        self.mask[list(dofs)] = 1.0
+        self.Minv = np.zeros((6, 6))
+        self.Minv[np.ix_(dofs, dofs)] = np.linalg.inv(self.M[np.ix_(dofs, dofs)])
+        self.radiation = RadiationMemory(hydro.radiation_models, dofs)
+        self.sea = SeaState(sea)
+        self.hydrostatics = ColumnHydrostatics(BlockMesh(params.mesh), self.sea, params.grid_dx)
+        self.weight = (params.m, params.r_G, vessel.RHO_WATER, vessel.G)
+        self.n_state = 18 + self.radiation.n
+        self._res_key = None
+        self._res_val = np.zeros(6)
+
+    # ---- state -----------------------------------------------------------------------------
+    def initial(self, eta_nu) -> np.ndarray:
+        """State vector from (eta, nu) (12,): nu_avg = nu (no initial perturbation), x_r = 0."""
+        x = np.zeros(self.n_state)
+        x[:12] = eta_nu
+        if self.three_dof:
+            x[[2, 3, 4, 8, 9, 10]] = 0.0
+        x[12:18] = x[6:12]
+        return x
+
+    # ---- forces ----------------------------------------------------------------------------
+    def restoring(self, t: float, eta: np.ndarray) -> np.ndarray:
+        """Restoring force tau_res (6,) [N, N m] at pose ``eta`` and time ``t`` (cached)."""
+        if self.three_dof:
+            return np.zeros(6)
+        key = (t, eta.tobytes())
+        if key != self._res_key:
+            R = rotation_zyx(eta[3], eta[4], eta[5])
+            V, r_B = self.hydrostatics.submerged(R, eta[:3], t)
+            self._res_val = restoring_from_buoyancy(V, r_B, R, self.weight)
+            self._res_key = key
+        return self._res_val
+
+    def forces(self, t: float, x: np.ndarray) -> dict:
+        """Logged generalized forces on the hull (6,) each: restoring, radiation (-mu), damping."""
+        return {"restoring": self.restoring(t, x[:6]).copy(),
+                "radiation": -self.radiation.force(x[18:]) * self.mask,
+                "damping": -(self.D @ x[6:12]) * self.mask}
+
+    # ---- dynamics --------------------------------------------------------------------------
+    def derivatives(self, t: float, x: np.ndarray, tau_ext: np.ndarray) -> np.ndarray:
+        """x' for state ``x`` at time ``t`` [s] with external force ``tau_ext`` (6,) held."""
+        eta, nu, nu_avg, x_r = x[:6], x[6:12], x[12:18], x[18:]
+        R = rotation_zyx(eta[3], eta[4], eta[5])
+        T = euler_rate_matrix(eta[3], eta[4])
+        f = (tau_ext + self.restoring(t, eta) - self.radiation.force(x_r)
+             - self.D @ nu - coriolis_times_nu(self.M_RB, nu))
+        dx = np.empty_like(x)
+        dx[:3] = R @ nu[:3]
+        dx[3:6] = T @ nu[3:]
+        dx[6:12] = self.Minv @ f
+        dnu = nu - nu_avg
+        dx[12:18] = dnu / self.params.T_f
+        dx[18:] = self.radiation.state_rate(x_r, dnu)
+        if self.three_dof:
+            dx[[2, 3, 4]] = 0.0
+        return dx
+
+    def step(self, t: float, h: float, x: np.ndarray, tau_ext, n_sub: int | None = None):
+        """State at ``t + h`` from ``x`` at ``t`` with ``tau_ext`` held; n_sub equal sub-steps."""
+        n = self.params.n_sub if n_sub is None else int(n_sub)
+        stepper = METHODS[self.params.method]
+        tau = np.asarray(tau_ext, float)
+        dt = h / n
+        f = lambda tt, xx: self.derivatives(tt, xx, tau)  # noqa: E731
+        for k in range(n):
+            x = stepper(f, t + k * dt, x, dt)
+        check_state(x)
+        return x
+
+
+def check_state(x: np.ndarray) -> None:
+    """Raise DivergenceError naming the first quantity out of range."""
+    names = ("phi", "theta")
+    for i, name in zip((3, 4), names):
+        if not abs(x[i]) <= MAX_ANGLE:
+            raise DivergenceError(f"{name} = {x[i]:.4g} rad exceeds 80 deg: the hull capsized or diverged")
+    for i, name in enumerate(("u", "v", "w", "p", "q", "r")):
+        lim = MAX_SPEED if i < 3 else MAX_RATE
+        if not abs(x[6 + i]) <= lim:
+            raise DivergenceError(f"{name} = {x[6 + i]:.4g} exceeds {lim:g}: the state diverged")
