@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import collections
 import ctypes
-from typing import Deque, List, Optional, Sequence, Tuple
+from typing import Deque, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -19,7 +19,38 @@ from .model import ModelInfo
 
 _CT = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
 _NP = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
+_GENERIC = "Fatal py exception encountered"
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+
+#: instance name -> message deque. fmpy's native logger proxy (which formats the variadic message)
+#: keeps ONE target per process, so every instance shares one callback struct and messages are
+#: routed by instance name (unique within a system).
+_SINKS: Dict[bytes, Deque[Tuple[str, str]]] = {}
+_CALLBACKS = None
+
+
+def _log(env, instance_name, status, category, message) -> None:
+    sink = _SINKS.get(instance_name or b"")
+    if sink is not None:
+        text = message.decode("utf-8", errors="replace") if message else ""
+        sink.append((STATUS[status] if 0 <= status < len(STATUS) else str(status), text))
+
+
+def _callbacks():
+    """The process-wide FMI callbacks (created once, never freed: FMUs keep pointers to them)."""
+    global _CALLBACKS
+    if _CALLBACKS is None:
+        from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                               fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
+        from fmpy.logging import addLoggerProxy
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(_log)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(ctypes.byref(cb))
+        _CALLBACKS = cb
+    return _CALLBACKS
 
 
 class Transfer:
@@ -52,48 +83,51 @@ class Instance:
         self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=unzip_dir,
                              modelIdentifier=model.model_identifier, instanceName=name)
         self.instantiated = False
+        self.worst = 0  # worst FMI status returned so far
         self.gets: List[Transfer] = []
         self.sets: List[Transfer] = []
-        self._callbacks = None
 
     # ---- lifecycle ---------------------------------------------------------------------------
     def instantiate(self) -> None:
-        from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
-                               fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
-        from fmpy.logging import addLoggerProxy
-
-        def logger(env, instance_name, status, category, message):
-            text = message.decode("utf-8", errors="replace") if message else ""
-            self.messages.append((STATUS[status] if 0 <= status < 6 else str(status), text))
-
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(cb))
-        self._callbacks = cb  # keep the C callbacks alive
-        self.fmu.instantiate(callbacks=cb, loggingOn=True)
+        _SINKS[self.name.encode("utf-8")] = self.messages
+        self.fmu.instantiate(callbacks=_callbacks(), loggingOn=True)
         self.instantiated = True
 
     def last_error(self) -> str:
-        """The FMU's most relevant logged message (last error/discard, else the last one)."""
-        for status, text in reversed(self.messages):
-            if status in ("ERROR", "FATAL", "DISCARD", "WARNING"):
-                return text.strip()
+        """The FMU's most relevant logged message: the last error/discard/warning, preferring
+        the model's own over pythonfmu's generic "Fatal py exception encountered"."""
+        bad = [t.strip() for s, t in self.messages if s in ("ERROR", "FATAL", "DISCARD", "WARNING")]
+        specific = [t for t in bad if not t.startswith(_GENERIC)]
+        if specific or bad:
+            return (specific or bad)[-1]
         return self.messages[-1][1].strip() if self.messages else "(the FMU logged nothing)"
 
     def close(self) -> List[str]:
-        """terminate + freeInstance, whatever state the FMU is in; returns problems met."""
-        problems = []
+        """terminate + freeInstance as FMI 2 allows in the current state; returns problems met.
+
+        After fmi2Error only freeInstance is allowed; after fmi2Fatal no call at all (and with
+        pythonfmu, freeing a fatally failed instance crashes the interpreter later), so such an
+        instance is left allocated and its library loaded.
+        """
+        problems: List[str] = []
         if not self.instantiated:
             return problems
-        for call in (self.fmu.terminate, self.fmu.freeInstance):
+        self.instantiated = False
+        if self.worst >= 4:
+            return [f"{self.name}: fatal FMU state, instance not freed (FMI 2 allows no further call)"]
+        calls = [] if self.worst >= 3 else [self.fmu.terminate]
+        for call in calls + [self.fmu.freeInstance]:
             try:
                 call()
             except Exception as exc:  # noqa: BLE001 - closing must go on
                 problems.append(f"{self.name}: {call.__name__}: {exc}")
-        self.instantiated = False
         return problems
+
+    def note(self, status: int) -> int:
+        """Remember the worst FMI status seen (decides what close() may call); returns it."""
+        if status > self.worst:
+            self.worst = status
+        return status
 
     # ---- transfers -----------------------------------------------------------------------------
     def add_get(self, vtype: str, vrs, slots) -> None:

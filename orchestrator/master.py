@@ -116,6 +116,8 @@ class Master:
         for inst in self.ordered:
             self._check(inst, inst.push(self.buf), t0, "setting inputs")
         self.check_finite(t0)
+        self.jacobi = self.exp.algorithm == "jacobi"
+        self._seq = [(i, i.fmu._functions["fmi2DoStep"], i.fmu.component) for i in self.ordered]
 
     def _set_parameters(self, inst: Instance) -> None:
         comp = self.system.components[inst.name]
@@ -132,10 +134,11 @@ class Master:
         try:
             call()
         except Exception as exc:  # noqa: BLE001 - FMICallException or a failed instantiate
+            inst.note(int(getattr(exc, "status", 3)))
             self._fail(inst, t, what, str(exc))
 
     def _check(self, inst: Instance, status: int, t: float, what: str) -> None:
-        if status > 1:
+        if inst.note(status) > 1:
             self._fail(inst, t, what, "")
 
     def _fail(self, inst: Instance, t: float, what: str, fallback: str) -> None:
@@ -151,30 +154,37 @@ class Master:
         h = self.exp.step
         t = self.exp.start + k * h
         buf = self.buf
-        if self.exp.algorithm == "jacobi":
-            for inst in self.ordered:
-                if inst.push(buf) > 1:
-                    self._step_fail(inst, t, "setting inputs")
-            for inst in self.ordered:
-                if inst.fmu._functions["fmi2DoStep"](inst.fmu.component, t, h, 1) > 1:
-                    self._step_fail(inst, t, "doStep")
-            for inst in self.ordered:
-                if inst.pull(buf) > 1:
-                    self._step_fail(inst, t, "reading outputs")
+        if self.jacobi:
+            for inst, do, comp in self._seq:
+                st = inst.push(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "setting inputs", st)
+            for inst, do, comp in self._seq:
+                st = do(comp, t, h, 1)
+                if st > 1:
+                    self._step_fail(inst, t, "doStep", st)
+            for inst, do, comp in self._seq:
+                st = inst.pull(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "reading outputs", st)
         else:
-            for inst in self.ordered:
-                if inst.push(buf) > 1:
-                    self._step_fail(inst, t, "setting inputs")
-                if inst.fmu._functions["fmi2DoStep"](inst.fmu.component, t, h, 1) > 1:
-                    self._step_fail(inst, t, "doStep")
-                if inst.pull(buf) > 1:
-                    self._step_fail(inst, t, "reading outputs")
+            for inst, do, comp in self._seq:
+                st = inst.push(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "setting inputs", st)
+                st = do(comp, t, h, 1)
+                if st > 1:
+                    self._step_fail(inst, t, "doStep", st)
+                st = inst.pull(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "reading outputs", st)
         t_new = self.exp.start + (k + 1) * h
         if not math.isfinite(buf.sum()):
             self.check_finite(t_new)
         return t_new
 
-    def _step_fail(self, inst: Instance, t: float, what: str) -> None:
+    def _step_fail(self, inst: Instance, t: float, what: str, status: int) -> None:
+        inst.note(status)
         raise SimulationFailed(f"instance {inst.name} failed at t={t:g}: {inst.last_error()}"
                                + ("" if what == "doStep" else f" ({what})"), inst.name, t)
 
