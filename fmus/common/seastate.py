@@ -108,7 +108,9 @@ class ElevationGrid:
     Added for the hull's hydrostatics (docs/hull.md). Nodes are ``s_min + j h``, j = 0..n-1, in the
     projected coordinate ``s = X cos beta + Y sin beta`` [m]. With ``theta_i = w_i t + eps_i - k_i s_min``
     the node values are ``zeta_j = sum_i A_i (cos theta_i cos(k_i j h) + sin theta_i sin(k_i j h))``,
-    one real matrix-vector product with the precomputed ``[cos(k j h) | sin(k j h)]`` (n x 2N).
+    one real matrix-vector product with the precomputed ``[cos(k j h) | sin(k j h)]`` (n x 2N,
+    single precision: the product is memory-bound; the rounding, ~1e-6 m, is far below the
+    interpolation error).
     A window offset ``s_min`` is a per-component phase, so the grid follows the ship at no cost.
     Between nodes the elevation is interpolated linearly: the error of a component is at most
     ``A_i (k_i h)^2 / 8``; the total is measured in tests/unit/hull/test_wavegrid.py.
@@ -117,8 +119,9 @@ class ElevationGrid:
     def __init__(self, sea: SeaState, h: float, n_nodes: int):
         self.sea, self.h, self.n = sea, float(h), int(n_nodes)
         kjh = np.multiply.outer(np.arange(self.n) * self.h, sea.k)
-        self._CS = np.ascontiguousarray(np.hstack([np.cos(kjh), np.sin(kjh)]))
-        self._buf = np.empty(2 * sea.k.size)
+        # float32 halves the memory traffic of the (memory-bound) product; rounding ~1e-6 m
+        self._CS = np.ascontiguousarray(np.hstack([np.cos(kjh), np.sin(kjh)]), dtype=np.float32)
+        self._buf = np.empty(2 * sea.k.size, dtype=np.float32)
 
     def nodes(self, t: float, s_min: float) -> np.ndarray:
         """Exact elevations [m] at the nodes ``s_min + j h`` at time ``t`` [s] (length n)."""
@@ -127,7 +130,7 @@ class ElevationGrid:
         n = sea.k.size
         self._buf[:n] = sea.amp * np.cos(theta)
         self._buf[n:] = sea.amp * np.sin(theta)
-        return self._CS @ self._buf
+        return (self._CS @ self._buf).astype(float)
 
     def along(self, s, t: float, s_min: float) -> np.ndarray:
         """Interpolated elevation [m] at ``s`` [m] (inside the window) using the nodes at ``s_min``."""

@@ -32,25 +32,26 @@ def _q(n):
     return n * (n + 1.0) * (2.0 * n + 1.0) / 6.0
 
 
-def ramp_sums(a, b, n: int):
+def ramp_sums(a: np.ndarray, b: float, n: int):
     """Closed-form ``S0 = sum_j clip(a + b j, 0, 1)`` and ``S1 = sum_j j clip(a + b j, 0, 1)``.
 
-    Sums over j = 0..n-1; ``a``, ``b`` arrays of one shape (any sign of b; b = 0 allowed).
+    Sums over j = 0..n-1 for an array of offsets ``a`` and one slope ``b`` (any sign, 0 allowed).
+    Fully wet indices j <= jf contribute 1, partial ones jf < j <= jw contribute a + b j.
     """
-    a = np.asarray(a, float)
-    b = np.asarray(b, float)
-    flip = b > 0
-    a_ = np.where(flip, a + b * (n - 1), a)            # mirror j -> n-1-j makes the ramp decreasing
-    c = np.maximum(np.abs(b), 1e-300)                  # slope magnitude, ramp a_ - c j
-    jf = np.floor(np.clip((a_ - 1.0) / c, -1.0, n - 1.0))          # last fully wet index
-    jw = np.clip(np.ceil(np.clip(a_ / c, -1.0, float(n))) - 1.0, -1.0, n - 1.0)  # last wet index
-    jw = np.maximum(jw, jf)
+    b = float(b)
+    flip = b > 0.0
+    if flip:                                           # mirror j -> n-1-j: decreasing ramp
+        a = a + b * (n - 1)
+    c = max(abs(b), 1e-300)                            # ramp a - c j
+    jf = np.floor(np.clip((a - 1.0) / c, -1.0, n - 1.0))           # last fully wet index
+    jw = np.clip(np.ceil(np.clip(a / c, -1.0, float(n))) - 1.0, jf, n - 1.0)   # last wet index
     npart = jw - jf
     sj = 0.5 * (jf + 1.0 + jw) * npart
     sj2 = _q(jw) - _q(jf)
-    s0 = (jf + 1.0) + a_ * npart - c * sj
-    s1 = 0.5 * jf * (jf + 1.0) + a_ * sj - c * sj2
-    s1 = np.where(flip, (n - 1) * s0 - s1, s1)
+    s0 = (jf + 1.0) + a * npart - c * sj
+    s1 = 0.5 * jf * (jf + 1.0) + a * sj - c * sj2
+    if flip:
+        s1 = (n - 1) * s0 - s1
     return s0, s1
 
 
@@ -63,9 +64,13 @@ def restoring_from_buoyancy(V: float, r_B, R: np.ndarray, weight: tuple) -> np.n
     down = R[2]                                    # NED unit vector z expressed in body axes
     f_b = -rho * g * V * down
     f_w = m * g * down
+    # r_B x f_b + r_G x f_w with f parallel to ``down``: (rho g V r_B - m g r_G) x (-down)
+    lever = m * g * np.asarray(r_G) - rho * g * V * np.asarray(r_B)
+    l0, l1, l2 = lever.tolist()
+    d0, d1, d2 = down.tolist()
     tau = np.empty(6)
     tau[:3] = f_b + f_w
-    tau[3:] = np.cross(r_B, f_b) + np.cross(r_G, f_w)
+    tau[3:] = (l1 * d2 - l2 * d1, l2 * d0 - l0 * d2, l0 * d1 - l1 * d0)
     return tau
 
 
@@ -125,7 +130,7 @@ class ColumnHydrostatics:
         h0 = pos[2] + R[2, 0] * mesh.col_x + R[2, 1] * mesh.col_y    # NED depth of column at z=0
         zeta = 0.0 if self.sea is None else self._zeta_star(R, pos, t, h0)
         d0 = h0 + R[2, 2] * mesh.z[0] + zeta                          # depth of keel-block centroid
-        s0, s1 = ramp_sums(d0 / mesh.dz + 0.5, np.full(d0.shape, -R[2, 2]), mesh.nz)
+        s0, s1 = ramp_sums(d0 / mesh.dz + 0.5, -R[2, 2], mesh.nz)
         S = float(s0.sum())
         if S <= 0.0:
             return 0.0, np.zeros(3)

@@ -41,12 +41,20 @@ class DivergenceError(FloatingPointError):
     """The hull state left the physically meaningful range (the message says which)."""
 
 
+def cross(a, b) -> tuple:
+    """a x b of two 3-vectors as a tuple of floats (np.cross is ~20x slower on 3-vectors)."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return (a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
+
+
 def coriolis_times_nu(M: np.ndarray, nu: np.ndarray) -> np.ndarray:
     """C(nu) nu for C of rigid_body.coriolis_matrix: ``[w x a; v x a + w x b]``, (a, b) = M nu."""
-    ab = M @ nu
+    ab = (M @ nu).tolist()
     a, b = ab[:3], ab[3:]
-    v, w = nu[:3], nu[3:]
-    return np.concatenate([np.cross(w, a), np.cross(v, a) + np.cross(w, b)])
+    v, w = nu[:3].tolist(), nu[3:].tolist()
+    wa, va, wb = cross(w, a), cross(v, a), cross(w, b)
+    return np.array([wa[0], wa[1], wa[2], va[0] + wb[0], va[1] + wb[1], va[2] + wb[2]])
 
 
 class HullModel:
