@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import ctypes
+import re
 from typing import Deque, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -19,7 +20,16 @@ from .model import ModelInfo
 
 _CT = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
 _NP = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
-_GENERIC = "Fatal py exception encountered"
+_GENERIC = "Python exception in "
+_PYTHONFMU_FATAL = re.compile(r"Fatal py exception encountered: \[(\w+)\] PyObject_CallMethod\s*(.*)", re.S)
+
+
+def _clean(text: str) -> str:
+    """One line; pythonfmu's "Fatal py exception encountered: [doStep] PyObject_CallMethod X"
+    becomes "Python exception in doStep: X"."""
+    text = " ".join(text.split())
+    m = _PYTHONFMU_FATAL.match(text)
+    return f"{_GENERIC}{m.group(1)}: {m.group(2) or 'unknown error'}" if m else text
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
@@ -96,11 +106,11 @@ class Instance:
     def last_error(self) -> str:
         """The FMU's most relevant logged message: the last error/discard/warning, preferring
         the model's own over pythonfmu's generic "Fatal py exception encountered"."""
-        bad = [t.strip() for s, t in self.messages if s in ("ERROR", "FATAL", "DISCARD", "WARNING")]
+        bad = [_clean(t) for s, t in self.messages if s in ("ERROR", "FATAL", "DISCARD", "WARNING")]
         specific = [t for t in bad if not t.startswith(_GENERIC)]
         if specific or bad:
             return (specific or bad)[-1]
-        return self.messages[-1][1].strip() if self.messages else "(the FMU logged nothing)"
+        return _clean(self.messages[-1][1]) if self.messages else "(the FMU logged nothing)"
 
     def close(self) -> List[str]:
         """terminate + freeInstance as FMI 2 allows in the current state; returns problems met.

@@ -193,4 +193,4 @@ class Master:
         if len(bad):
             (name, var), = [iv for iv, s in self.slot.items() if s == bad[0]]
             raise SimulationFailed(f"instance {name} failed at t={t:g}: output {var} = "
-                                   f"{self.buf[bad[0]]!r} is not finite", name, t)
+                                   f"{float(self.buf[bad[0]])!r} is not finite", name, t)

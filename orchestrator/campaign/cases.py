@@ -102,12 +102,14 @@ def _overrides(mapping: Dict[str, Sequence[str]], values: Dict[str, Any]) -> Dic
 
 def _check(system: System, overrides: Dict[str, Any], keys: Dict[str, Sequence[str]],
            values: Dict[str, Any], where: str) -> None:
+    """Apply the overrides once (types, names); a failure names the campaign entry and value."""
     try:
         apply_overrides(system, overrides)
     except BadInput as exc:
-        bad = next((k for k, ts in keys.items() if any(str(exc).startswith(f"--set {t}") for t in ts)), None)
-        entry = f"parameters.{bad} = {values.get(bad)!r}" if bad in values else f"set.{bad}"
-        raise BadInput(f"{where}: {entry}: {str(exc).partition(': ')[2]}") from None
+        text = str(exc)
+        bad = next((k for k, ts in keys.items() if any(text.startswith(f"--set {t}:") for t in ts)), "")
+        entry = f"parameters.{bad} = {values[bad]!r}" if bad in values else f"set.{bad}"
+        raise BadInput(f"{where}: {entry}: {text.partition(': ')[2]}") from None
 
 
 def expand(campaign: Campaign, system: System) -> List[Case]:
@@ -123,6 +125,6 @@ def expand(campaign: Campaign, system: System) -> List[Case]:
     cases = []
     for i, values in enumerate(rows):
         overrides = {**fixed, **_overrides(sweep_keys, values)}
-        _check(system, overrides, {**fixed_keys, **sweep_keys}, {**campaign.fixed, **values}, where)
+        _check(system, overrides, {**fixed_keys, **sweep_keys}, values, where)
         cases.append(Case(f"case_{i:0{width}d}", values, overrides))
     return cases

@@ -1,0 +1,90 @@
+"""FMU build: fmpy validation, FMI units, feedthrough dependencies, source hash and staleness."""
+import shutil
+import zipfile
+
+import pytest
+from defusedxml.ElementTree import fromstring
+from fmpy.validation import validate_fmu
+
+from orchestrator import build
+from orchestrator.errors import BadInput
+from orchestrator.model import read_model
+from orchestrator.units import base_unit, unit_of
+
+FIXTURES = build.REPO / "tests" / "fixtures"
+
+
+def model_xml(fmu):
+    with zipfile.ZipFile(fmu) as z:
+        return fromstring(z.read("modelDescription.xml"))
+
+
+@pytest.mark.parametrize("name", ["mass_a", "mass_b", "trivial"])
+def test_fixture_fmus_validate(fixture_fmus, name):
+    assert validate_fmu(str(fixture_fmus[name])) == []
+
+
+def test_units_written(fixture_fmus):
+    m = read_model(fixture_fmus["mass_b"])
+    assert m.variables["F_c"].unit == "N" and m.variables["v2"].unit == "m/s"
+    assert m.variables["kc"].unit == "N/m" and m.variables["fail_mode"].unit == ""
+    units = {u.get("name"): u.find("BaseUnit").attrib for u in model_xml(fixture_fmus["mass_b"]).iter("Unit")}
+    assert units["N"] == {"kg": "1", "m": "1", "s": "-2"} and units["N/m"] == {"kg": "1", "s": "-2"}
+
+
+def test_feedthrough_dependencies(fixture_fmus):
+    a, b = read_model(fixture_fmus["mass_a"]), read_model(fixture_fmus["mass_b"])
+    assert a.dependencies == {"x1": frozenset(), "v1": frozenset()}     # direct_feedthrough = False
+    assert all(d is None for d in b.dependencies.values())                # attribute absent: all inputs
+
+
+def test_source_hash_and_staleness(tmp_path, fixture_fmus):
+    script = tmp_path / "mass_c_fmu.py"
+    shutil.copy(FIXTURES / "mass_a_fmu.py", script)
+    script.write_text(script.read_text().replace("class MassA", "class MassC"))
+    out = tmp_path / "fmus"
+    fmu = build.build_script(script, out)
+    assert build.stored_hash(fmu) == build.source_hash(script)
+    guid = read_model(fmu).guid
+    mtime = fmu.stat().st_mtime_ns
+    assert build.build_script(script, out) == fmu and fmu.stat().st_mtime_ns == mtime   # up to date
+    script.write_text(script.read_text() + "\n# changed\n")
+    build.build_script(script, out)
+    assert fmu.stat().st_mtime_ns != mtime and build.stored_hash(fmu) == build.source_hash(script)
+    assert read_model(fmu).guid != guid                                   # fresh GUID per build
+
+
+def test_bundle_excludes_caches(tmp_path):
+    pkg = tmp_path / "fmus"
+    (pkg / "hull" / "hydrodb" / "cache").mkdir(parents=True)
+    (pkg / "hull" / "data").mkdir()
+    (pkg / "__pycache__").mkdir()
+    for f in ["__init__.py", "hull/data/db.npz", "hull/hydrodb/cache/big.nc", "__pycache__/x.pyc", "a.pyc"]:
+        (pkg / f).write_text("x")
+    names = [p.relative_to(pkg).as_posix() for p in build.bundled_files(pkg)]
+    assert names == ["__init__.py", "hull/data/db.npz"]
+
+
+def test_unknown_fmu_name():
+    with pytest.raises(BadInput, match="unknown FMU 'nope': no fmus/nope/nope_fmu.py"):
+        build.ensure_built("nope")
+
+
+@pytest.mark.parametrize("description, unit, base", [
+    ("surge velocity [m/s]", "m/s", (1.0, {"m": 1, "s": -1})),
+    ("yaw moment [N m]", "N m", (1.0, {"kg": 1, "m": 2, "s": -2})),
+    ("inertia [kg m^2]", "kg m^2", (1.0, {"kg": 1, "m": 2})),
+    ("yaw acceleration [rad/s^2]", "rad/s^2", (1.0, {"rad": 1, "s": -2})),
+    ("damping [1/s]", "1/s", (1.0, {"s": -1})),
+])
+def test_unit_parsing(description, unit, base):
+    assert unit_of(description) == unit and base_unit(unit) == base
+
+
+@pytest.mark.parametrize("description", ["flag [-]", "ratio [1]", "no unit", None])
+def test_dimensionless(description):
+    assert unit_of(description) is None
+
+
+def test_unknown_unit_symbol_has_no_base_unit():
+    assert base_unit("furlong/fortnight") is None
