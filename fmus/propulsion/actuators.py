@@ -1,0 +1,107 @@
+"""All actuators together: commands and ship velocities -> generalized force on the hull.
+
+Propeller thrust F_deliv along +x at r_p = (x_p, 0, z_p) (it also pitches the ship, M = z_p F),
+rudder (-f_D, f_L, 0) at r_oCP = (x_r, 0, z_r) (eq 19), side thrust (0, F_sway, 0) at
+(x_t, 0, z_t); each contributes tau = (f, r x f) in body axes about o. Optionally the shaft
+torque reacts on the hull as a roll moment K = -k_roll T_pr (k_roll = 1 for a right-handed
+propeller); the paper omits it, so k_roll = 0 by default. Positions default to
+fmus/common/vessel.py. Modes: "closed_loop" (the controller assigns the rudder lift f_L_cmd, as
+in the paper) and "open_loop" (a rudder angle delta_cmd, for the turning circle).
+No FMI imports.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple, Tuple
+
+from fmus.common.params import require_choice, require_range
+from fmus.common.vessel import X_PROPELLER, Z_PROPELLER
+from fmus.propulsion.propeller import Propeller, PropellerParams
+from fmus.propulsion.rudder import Rudder, RudderParams
+from fmus.propulsion.thruster import ThrusterParams, side_thrust
+
+MODES = ("closed_loop", "open_loop")
+
+Wrench = Tuple[float, float, float, float, float, float]
+
+
+@dataclass(frozen=True)
+class PropulsionParams:
+    """Mode, the three actuators' data and the propeller position."""
+
+    mode: str = "closed_loop"
+    propeller: PropellerParams = field(default_factory=PropellerParams)
+    rudder: RudderParams = field(default_factory=RudderParams)
+    thruster: ThrusterParams = field(default_factory=ThrusterParams)
+    x_p: float = X_PROPELLER     #: propeller disk centre, x [m]
+    z_p: float = Z_PROPELLER     #: propeller shaft depth, z [m]
+    k_roll: float = 0.0          #: fraction of shaft torque reacted as roll moment [-]
+
+    def __post_init__(self):
+        require_choice("mode", self.mode, MODES)
+        require_range("x_p", self.x_p, -1e3, 1e3, unit="m")
+        require_range("z_p", self.z_p, -1e3, 1e3, unit="m")
+        require_range("k_roll", self.k_roll, -1.0, 1.0)
+
+
+class Commands(NamedTuple):
+    F_th_cmd: float = 0.0     #: propeller thrust [N]
+    F_sway_cmd: float = 0.0   #: side thrust [N]
+    f_L_cmd: float = 0.0      #: rudder lift, body y (closed loop) [N]
+    delta_cmd: float = 0.0    #: rudder angle (open loop) [rad]
+
+
+class PropulsionOutput(NamedTuple):
+    tau: Wrench               #: (X, Y, Z, K, M, N) about o, body axes [N, N m]
+    n_pr: float
+    T_pr: float
+    F_deliv: float
+    f_L: float
+    f_D: float
+    F_sway: float
+    delta: float
+    V_rud: float
+    sat_speed: bool
+    sat_torque: bool
+    sat_stall: bool
+    sat_thruster: bool
+
+
+def force_at(point: Tuple[float, float, float], f: Tuple[float, float, float]) -> Wrench:
+    """Generalized force (f, r x f) of a force f [N] applied at r [m] (body axes about o)."""
+    x, y, z = point
+    fx, fy, fz = f
+    return (fx, fy, fz, y * fz - z * fy, z * fx - x * fz, x * fy - y * fx)
+
+
+def add(*ws: Wrench) -> Wrench:
+    return tuple(sum(c) for c in zip(*ws))  # type: ignore[return-value]
+
+
+class PropulsionModel:
+    """Algebraic (stateless) actuator model of paper eqs 13-19 plus the side thruster."""
+
+    def __init__(self, params: PropulsionParams = PropulsionParams()):
+        self.p = params
+        self.propeller = Propeller(params.propeller)
+        self.rudder = Rudder(params.rudder)
+
+    def evaluate(self, cmd: Commands, u: float, v: float, r: float) -> PropulsionOutput:
+        """Actuator loads for commands ``cmd`` at surge u [m/s], sway v [m/s], yaw rate r [rad/s]."""
+        p = self.p
+        prop = self.propeller.deliver(cmd.F_th_cmd, u)
+        V_rud = self.rudder.inflow_speed(prop.V_pr, prop.F_deliv, p.propeller.D_pr)
+        v_r = v + p.rudder.x_r * r
+        if p.mode == "closed_loop":
+            rud = self.rudder.closed_loop(cmd.f_L_cmd, V_rud, v_r)
+        else:
+            rud = self.rudder.open_loop(cmd.delta_cmd, V_rud, v_r)
+        F_sway, sat_thr = side_thrust(cmd.F_sway_cmd, p.thruster)
+        tau = add(force_at((p.x_p, 0.0, p.z_p), (prop.F_deliv, 0.0, 0.0)),
+                  force_at((p.rudder.x_r, 0.0, p.rudder.z_r), (-rud.f_D, rud.f_L, 0.0)),
+                  force_at((p.thruster.x_t, 0.0, p.thruster.z_t), (0.0, F_sway, 0.0)))
+        if p.k_roll:
+            tau = (tau[0], tau[1], tau[2], tau[3] - p.k_roll * prop.T_pr, tau[4], tau[5])
+        return PropulsionOutput(tau, prop.n_pr, prop.T_pr, prop.F_deliv, rud.f_L, rud.f_D, F_sway,
+                                rud.delta, V_rud, prop.sat_speed, prop.sat_torque,
+                                rud.sat_stall, sat_thr)
