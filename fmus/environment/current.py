@@ -1,0 +1,87 @@
+"""Current loads on the barge in OCIMF form with a public coefficient substitute.
+
+Paper (eqs 10-12, OCIMF 1994)::
+
+    X_current = 0.5 C_Xc rho V_rc^2 L T
+    Y_current = 0.5 C_Yc rho V_rc^2 L T
+    N_current = 0.5 C_Nc rho V_rc^2 L^2 T
+
+with ``V_rc`` the speed of the current relative to the ship and ``gamma`` the relative bearing
+the relative flow comes from (:mod:`fmus.environment.flow`: 0 = head current, +pi/2 from
+starboard). OCIMF's VLCC tables are not public; the substitute of data/physics-data.md
+section 3 [computed there for this barge; our sign convention]::
+
+    C_Xc(gamma) = -C_Xc0  cos(gamma) |cos(gamma)|   friction only, ITTC-57 C_f at 1 m/s:
+                                                    C_Xc0 = C_f S_wet / (L T) = 0.014
+    C_Yc(gamma) = -C_Yc90 sin(gamma) |sin(gamma)|   cross-flow drag, Hoerner C_D,2D at
+                                                    B/(2T) = 2.08: C_Yc90 = 0.644
+    C_Nc(gamma) = -C_Nc_munk sin(gamma) cos(gamma)  Munk moment (A22(0) - A11(0)) u_r v_r:
+                                                    C_Nc_munk = 4.93e6 / (0.5 rho L^2 T) = 0.20
+
+Written with the flow velocity relative to the ship ``(w_x, w_y) = -V_rc (cos gamma, sin gamma)``
+these are ``X = +0.5 rho L T C_Xc0 w_x |w_x|`` (drag along the relative flow),
+``Y = +0.5 rho L T C_Yc90 w_y |w_y|`` (a beam current pushes the ship downstream) and
+``N = -(A22 - A11) u_r v_r`` with ``(u_r, v_r) = -(w_x, w_y)`` the ship's velocity through the
+water: the destabilizing Munk moment that turns the hull broadside to the flow. The cross-flow
+yaw moment vanishes for a fore-aft symmetric box. The friction coefficient is a lower bound (no
+public number for a square-ended barge's pressure drag). All loads vanish when the ship moves
+with the current. ``beta_current`` is the direction the current flows towards (like beta_wave).
+No FMI imports.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from fmus.common.params import require_finite, require_nonnegative, require_positive
+from fmus.common.vessel import DRAFT, LPP, RHO_WATER
+from fmus.environment.flow import relative_flow
+
+
+@dataclass(frozen=True)
+class CurrentParams:
+    """Current over ground and the coefficient substitute (defaults: paper current, barge)."""
+
+    V_current: float = 1.0        #: current speed [m/s] (paper)
+    beta_current: float = 0.0     #: direction the current flows towards, from north [rad]
+    C_Xc0: float = 0.014          #: surge friction coefficient on L T [-]
+    C_Yc90: float = 0.644         #: beam cross-flow drag coefficient on L T [-]
+    C_Nc_munk: float = 0.20       #: Munk-moment amplitude (A22 - A11)/(0.5 rho L^2 T) [-]
+    L: float = LPP                #: length between perpendiculars [m]
+    T: float = DRAFT              #: draft [m]
+    rho: float = RHO_WATER        #: sea-water density [kg/m^3]
+
+    def __post_init__(self):
+        require_nonnegative("V_current", self.V_current, "m/s")
+        require_finite("beta_current", self.beta_current, "rad")
+        require_nonnegative("C_Xc0", self.C_Xc0)
+        require_nonnegative("C_Yc90", self.C_Yc90)
+        require_finite("C_Nc_munk", self.C_Nc_munk)
+        require_positive("L", self.L, "m")
+        require_positive("T", self.T, "m")
+        require_positive("rho", self.rho, "kg/m^3")
+
+
+def current_coefficients(gamma: float, p: CurrentParams):
+    """OCIMF-form coefficients ``(C_Xc, C_Yc, C_Nc)`` [-] at relative angle ``gamma`` [rad]."""
+    c, s = math.cos(gamma), math.sin(gamma)
+    return -p.C_Xc0 * c * abs(c), -p.C_Yc90 * s * abs(s), -p.C_Nc_munk * s * c
+
+
+class CurrentModel:
+    """Current loads in body axes about o."""
+
+    def __init__(self, params: CurrentParams):
+        self.params = params
+
+    def loads(self, psi: float, u: float, v: float):
+        """Current loads ``(X [N], Y [N], N [N m])``; ``psi`` [rad], ``u, v`` over ground [m/s].
+
+        Evaluated from the relative-flow components (identical to the coefficient form with
+        ``V_rc^2 cos(gamma) |cos(gamma)| = w_x |w_x|`` etc., without round-off at gamma = pi).
+        """
+        p = self.params
+        _, _, w_x, w_y = relative_flow(p.V_current, p.beta_current, psi, u, v)
+        q = 0.5 * p.rho * p.L * p.T
+        return (q * p.C_Xc0 * w_x * abs(w_x), q * p.C_Yc90 * w_y * abs(w_y),
+                -q * p.L * p.C_Nc_munk * w_x * w_y)

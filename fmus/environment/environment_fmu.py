@@ -1,0 +1,115 @@
+"""FMU `environment`: wave excitation, wind and current loads on the barge (docs/environment.md).
+
+Thin pythonfmu wrapper around :class:`fmus.environment.model.EnvironmentModel` (protocol in
+:mod:`fmus.common.fmi_slave`). Inputs: the hull's ``x y psi u v r``; outputs: the total
+environmental generalized force ``X_env..N_env``, each contribution (``X_wave..N_wave``,
+``X_wind Y_wind N_wind``, ``X_current Y_current N_current``) and the wave elevation ``zeta`` at
+o, computed at time t from t and the inputs (direct feedthrough, no state). ``r`` is accepted
+for the interface but unused: the OCIMF-form current and Isherwood wind loads depend only on
+the relative velocity of o. The hydrodynamic database is loaded from the bundled
+``fmus.hull.hydrodb``.
+"""
+from __future__ import annotations
+
+from dataclasses import fields
+
+from fmus.common.fmi_slave import ShipSlave
+from fmus.common.seastate import SeaStateParams
+from fmus.environment.current import CurrentParams
+from fmus.environment.model import EnvironmentModel, EnvironmentParams
+from fmus.environment.wind import WindParams
+
+_DOFS = ("X", "Y", "Z", "K", "M", "N")
+_UNITS = ("N", "N", "N", "N m", "N m", "N m")
+_PLANAR = ((0, "X"), (1, "Y"), (5, "N"))
+
+_PARAMETERS = (
+    ("Hs", 5.0, "significant wave height [m]"),
+    ("w0", 0.69, "modal (peak) frequency of the wave spectrum [rad/s]"),
+    ("wave_seed", 1, "seed of the random wave realization [-]"),
+    ("n_waves", 650, "number of wave components [-]"),
+    ("dw", 0.01, "width of a wave-frequency bin [rad/s]"),
+    ("beta_wave", 0.0, "direction the waves travel towards, from north (0 = following for psi = 0) [rad]"),
+    ("wave_force", "total", "wave excitation: 'total' (Froude-Krylov + diffraction) or 'diffraction' [-]"),
+    ("n_headings", 72, "encounter-angle grid points of the excitation table over 360 deg [-]"),
+    ("V_wind", 30.0, "wind speed at 10 m above the calm sea [m/s]"),
+    ("beta_wind", 0.0, "direction the wind blows towards, from north [rad]"),
+    ("L_oa", 100.0, "Isherwood: length overall [m]"),
+    ("B_oa", 20.0, "Isherwood: beam [m]"),
+    ("A_L", 160.0, "Isherwood: lateral projected wind area [m^2]"),
+    ("A_T", 32.0, "Isherwood: transverse projected wind area [m^2]"),
+    ("A_SS", 0.0, "Isherwood: lateral projected area of the superstructure [m^2]"),
+    ("S_perimeter", 103.2, "Isherwood: perimeter of the lateral projection without the waterline [m]"),
+    ("C_centroid", 50.0, "Isherwood: distance from the bow to the centroid of A_L [m]"),
+    ("n_masts", 0, "Isherwood: number of distinct groups of masts or king posts [-]"),
+    ("V_current", 1.0, "current speed [m/s]"),
+    ("beta_current", 0.0, "direction the current flows towards, from north [rad]"),
+    ("C_Xc0", 0.014, "current: surge friction coefficient on L*T [-]"),
+    ("C_Yc90", 0.644, "current: beam cross-flow drag coefficient on L*T [-]"),
+    ("C_Nc_munk", 0.20, "current: Munk-moment coefficient (A22-A11)/(0.5 rho L^2 T) [-]"),
+)
+
+_INPUTS = (
+    ("x", "north position of o [m]"),
+    ("y", "east position of o [m]"),
+    ("psi", "heading (yaw angle) [rad]"),
+    ("u", "surge velocity over ground [m/s]"),
+    ("v", "sway velocity over ground [m/s]"),
+    ("r", "yaw rate (unused by the loads) [rad/s]"),
+)
+
+
+def _load_database():
+    """The hydrodynamic database, or None if the hull's hydrodb package is not available."""
+    try:
+        from fmus.hull.hydrodb import load_database
+    except ImportError:
+        return None
+    return load_database()
+
+
+class Environment(ShipSlave):
+    """Irregular waves, wind and current acting on the barge [N, N m] (memoryless)."""
+
+    direct_feedthrough = True
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        for name, start, desc in _PARAMETERS:
+            self.declare(name, "parameter", start, desc)
+        for name, desc in _INPUTS:
+            self.declare(name, "input", 0.0, desc)
+        for src, label in (("env", "total environmental"), ("wave", "first-order wave")):
+            for dof, unit in zip(_DOFS, _UNITS):
+                self.declare(f"{dof}_{src}", "output", 0.0, f"{label} load {dof}, body axes about o [{unit}]")
+        for src in ("wind", "current"):
+            for _, dof in _PLANAR:
+                unit = "N m" if dof == "N" else "N"
+                self.declare(f"{dof}_{src}", "output", 0.0, f"{src} load {dof}, body axes about o [{unit}]")
+        self.declare("zeta", "output", 0.0, "wave elevation at o, positive up [m]")
+
+    def _params(self, cls):
+        return cls(**{f.name: getattr(self, f.name) for f in fields(cls) if f.name in self._parameters})
+
+    def setup_model(self):
+        params = EnvironmentParams(sea=self._params(SeaStateParams), wind=self._params(WindParams),
+                                   current=self._params(CurrentParams), wave_force=self.wave_force,
+                                   n_headings=self.n_headings)
+        database = _load_database()
+        if database is None and params.sea.Hs > 0.0:
+            self.log(f"{self.instance_name}: hydrodynamic database not available; "
+                     "wave excitation is zero (zeta is still computed)")
+        self.model = EnvironmentModel(params, database)
+
+    def compute_outputs(self, t):
+        loads = self.model.evaluate(t, self.x, self.y, self.psi, self.u, self.v)
+        for src, vec in (("env", loads.total), ("wave", loads.wave)):
+            for dof, value in zip(_DOFS, vec.tolist()):
+                setattr(self, f"{dof}_{src}", value)
+        for src, vec in (("wind", loads.wind), ("current", loads.current)):
+            for i, dof in _PLANAR:
+                setattr(self, f"{dof}_{src}", float(vec[i]))
+        self.zeta = loads.zeta
+
+    def advance(self, t, h):
+        """Nothing to integrate: the environment has no state."""

@@ -1,0 +1,96 @@
+"""Wind loads on the barge from Isherwood's (1972) coefficients (design.md section 4 "Wind").
+
+Paper (after Isherwood 1973, Fossen 1994, OCIMF 1994)::
+
+    X_wind = 0.5 C_X(gamma_r) rho_air A_T V_rw^2
+    Y_wind = 0.5 C_Y(gamma_r) rho_air A_L V_rw^2
+    N_wind = 0.5 C_N(gamma_r) rho_air A_L L_oa V_rw^2
+
+with ``V_rw`` the wind speed relative to the ship at 10 m and ``gamma_r`` the relative bearing
+the wind comes from (:mod:`fmus.environment.flow`: 0 on the bow, +pi/2 from starboard). The
+table coefficients of :mod:`fmus.environment.isherwood` are given for 0..180 deg; as in MSS the
+other side is folded onto it (|gamma_r|) and the side sign is applied to Y and N::
+
+    C_X(gamma) = C_X,tab(|gamma|),  C_Y(gamma) = -sgn(gamma) C_Y,tab(|gamma|),  same for C_N
+
+so head wind gives X < 0 (MSS's sign on C_X), wind from starboard pushes to port (Y < 0) and
+wind on the starboard bow turns the bow to port (N < 0). (MSS measures gamma the other way
+round, gamma_MSS = -gamma_r, and multiplies by sgn(gamma_MSS): the same loads.) N is about the
+vertical axis through o (amidships), as in the paper. ``V_wind`` is the wind speed at 10 m
+(no height profile applied) and ``beta_wind`` the direction it blows towards, like beta_wave.
+
+Barge inputs (data/physics-data.md section 1, our choice; no superstructure data in the paper):
+freeboard 1.6 m, A_L = 160 m^2, A_T = 32 m^2, A_SS = 0, S = 103.2 m, C = 50 m, M = 0,
+L_oa = 100 m, B = 20 m. A flush barge lies outside Isherwood's merchant-ship regression set:
+the coefficients are an extrapolation. rho_air = 1.225 kg/m^3 (fmus.common.vessel; MSS: 1.224).
+No FMI imports.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from fmus.common.params import require_finite, require_int, require_nonnegative, require_positive, \
+    require_range
+from fmus.common.vessel import BEAM, LPP, RHO_AIR
+from fmus.environment.flow import relative_flow
+from fmus.environment.isherwood import interpolate_row, isherwood_table
+
+
+@dataclass(frozen=True)
+class WindParams:
+    """Wind over ground and the ship's Isherwood geometry (defaults: paper wind, barge inputs)."""
+
+    V_wind: float = 30.0          #: wind speed at 10 m above the calm sea [m/s] (paper)
+    beta_wind: float = 0.0        #: direction the wind blows towards, from north [rad]
+    L_oa: float = LPP             #: length overall [m]
+    B_oa: float = BEAM            #: beam [m]
+    A_L: float = 160.0            #: lateral projected area above water [m^2]
+    A_T: float = 32.0             #: transverse projected area above water [m^2]
+    A_SS: float = 0.0             #: lateral projected area of the superstructure [m^2]
+    S_perimeter: float = 103.2    #: perimeter of the lateral projection, waterline excluded [m]
+    C_centroid: float = 50.0      #: distance from the bow to the centroid of A_L [m]
+    n_masts: int = 0              #: number of distinct groups of masts or king posts [-]
+    rho_air: float = RHO_AIR      #: air density [kg/m^3]
+
+    def __post_init__(self):
+        require_nonnegative("V_wind", self.V_wind, "m/s")
+        require_finite("beta_wind", self.beta_wind, "rad")
+        require_positive("L_oa", self.L_oa, "m")
+        require_positive("B_oa", self.B_oa, "m")
+        require_positive("A_L", self.A_L, "m^2")
+        require_nonnegative("A_T", self.A_T, "m^2")
+        require_range("A_SS", self.A_SS, 0.0, self.A_L, unit="m^2 (at most A_L)")
+        require_nonnegative("S_perimeter", self.S_perimeter, "m")
+        require_range("C_centroid", self.C_centroid, 0.0, self.L_oa, unit="m (within L_oa)")
+        require_int("n_masts", self.n_masts, lo=0)
+        require_positive("rho_air", self.rho_air, "kg/m^3")
+
+
+class WindModel:
+    """Isherwood wind loads; the coefficient rows for the ship are computed once."""
+
+    def __init__(self, params: WindParams):
+        self.params = params
+        p = params
+        cx, cy, cn = isherwood_table(p.L_oa, p.B_oa, p.A_L, p.A_T, p.A_SS, p.S_perimeter,
+                                     p.C_centroid, p.n_masts)
+        # plain tuples: scalar indexing is several times faster than on numpy arrays
+        self._cx, self._cy, self._cn = tuple(cx.tolist()), tuple(cy.tolist()), tuple(cn.tolist())
+
+    def coefficients(self, gamma_r: float):
+        """Signed (C_X, C_Y, C_N) [-] at relative wind angle ``gamma_r`` in [-pi, pi] [rad]."""
+        g = abs(gamma_r)
+        side = -1.0 if gamma_r > 0.0 else 1.0
+        return (interpolate_row(self._cx, g), side * interpolate_row(self._cy, g),
+                side * interpolate_row(self._cn, g))
+
+    def loads(self, psi: float, u: float, v: float):
+        """Wind loads ``(X [N], Y [N], N [N m])`` in body axes about o.
+
+        ``psi`` heading [rad]; ``u, v`` velocity over ground in body axes [m/s].
+        """
+        p = self.params
+        V_r, gamma_r, _, _ = relative_flow(p.V_wind, p.beta_wind, psi, u, v)
+        cx, cy, cn = self.coefficients(gamma_r)
+        q = 0.5 * p.rho_air * V_r * V_r
+        return q * p.A_T * cx, q * p.A_L * cy, q * p.A_L * p.L_oa * cn
