@@ -1,0 +1,87 @@
+"""Run a campaign's pending cases on Dask and stream their rows into ``summary.csv``.
+
+:func:`dask_client` gives a ``LocalCluster(n_workers=N, threads_per_worker=1, processes=True)``
+by default (one run per worker process at a time: pythonfmu shares one interpreter per process) or
+a ``Client(address)`` of an existing scheduler. :func:`run_tasks` submits one task per case
+(the system is scattered to the workers once), collects rows with ``as_completed`` under a tqdm
+bar and hands each to ``on_row`` as it arrives. A task whose worker died (e.g. a crashing FMU
+killed the process; Dask retries it on another worker first) comes back as a failed row.
+On Ctrl-C the pending tasks are cancelled and KeyboardInterrupt propagates; the caller's
+``with`` blocks close the client and the local cluster.
+"""
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import sys
+from typing import Any, Callable, Dict, Iterator, List, Optional
+
+from ..errors import BadInput
+from ..system import System
+from .worker import Task, run_case
+
+
+@contextlib.contextmanager
+def dask_client(workers: Optional[int] = None, scheduler: Optional[str] = None) -> Iterator[Any]:
+    """A dask.distributed Client: local cluster of ``workers`` processes, or ``scheduler``'s."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise BadInput("sweep: dask.distributed is not installed (pip install -e '.[campaign]')") from None
+    if scheduler:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as exc:
+            raise BadInput(f"--scheduler {scheduler}: cannot connect: {exc}") from None
+        with client:
+            yield client
+        return
+    n = workers or os.cpu_count() or 1
+    if n < 1:
+        raise BadInput(f"--workers {n}: must be >= 1")
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        yield client
+
+
+def _failed_row(task: Task, exc: BaseException) -> Dict[str, Any]:
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return {"case_id": task.case_id, "status": "failed", "metrics": {},
+            "error": f"{type(exc).__name__}: {text}", "wall_time_s": None}
+
+
+def _bar(total: int, done: int, enabled: bool):
+    from tqdm import tqdm
+    return tqdm(total=total, initial=done, unit="run", desc="runs", disable=not enabled,
+                file=sys.stderr, dynamic_ncols=True)
+
+
+def run_tasks(client: Any, system: System, tasks: List[Task], on_row: Callable[[Dict[str, Any]], None],
+              total: int, progress: bool = True) -> None:
+    """Submit ``tasks``, pass each finished row to ``on_row``; ``total`` counts skipped runs too."""
+    from distributed import as_completed
+    if not tasks:
+        return
+    shared = client.scatter(system, broadcast=True)
+    futures = {client.submit(run_case, t, shared, pure=False, key=f"run-{t.case_id}-{os.urandom(4).hex()}"): t
+               for t in tasks}
+    bar = _bar(total, total - len(tasks), progress)
+    failed = 0
+    try:
+        for fut in as_completed(list(futures)):
+            task = futures[fut]
+            try:
+                row = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: record and go on
+                row = _failed_row(task, exc)
+            failed += row["status"] != "ok"
+            on_row(row)
+            bar.update(1)
+            if failed:
+                bar.set_postfix_str(f"{failed} failed")
+    except KeyboardInterrupt:
+        client.cancel(list(futures), force=True)
+        raise
+    finally:
+        bar.close()

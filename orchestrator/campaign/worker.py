@@ -1,0 +1,67 @@
+"""The task one Dask worker runs: one co-simulation of one case, then its metrics.
+
+pythonfmu runs every FMU in the interpreter of the host process, and all pythonfmu FMUs of a process
+share ``sys.modules`` (docs fmi-notes.md): two runs must never overlap in one process. Workers are
+started with one thread (``threads_per_worker=1``); :data:`_ONE_RUN` also serializes runs if a worker
+was started with more threads. Each run creates, initializes and frees its own FMU instances
+(:func:`orchestrator.runner.run`), so runs in one worker process follow each other cleanly.
+
+The task never raises: any failure comes back as a row with ``status`` "failed" and the error.
+"""
+from __future__ import annotations
+
+import os
+import socket
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Dict, Optional, Sequence
+
+from ..system import System
+
+_ONE_RUN = threading.Lock()
+
+
+@dataclass(frozen=True)
+class Task:
+    case_id: str
+    out_dir: str                               # runs/<case_id>/
+    overrides: Dict[str, Any]
+    metrics: Sequence[str]
+    experiment: Dict[str, Any] = field(default_factory=dict)   # stop / step / algorithm
+
+
+def metrics_of_run(system: System, overrides: Dict[str, Any], out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
+    """Metrics of a finished run from its ``results.csv`` (parameters: ``system`` + ``overrides``)."""
+    from ..plots import read_results
+    from ..runner import apply_overrides
+    from .run_metrics import compute_metrics
+    return compute_metrics(apply_overrides(system, overrides), read_results(out_dir), names)
+
+
+def _simulate(task: Task, system: System) -> Dict[str, Any]:
+    from ..runner import run
+    exp = task.experiment
+    result = run(system, out_dir=task.out_dir, stop_time=exp.get("stop"), step=exp.get("step"),
+                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=False)
+    row: Dict[str, Any] = {"status": result.status, "error": " ".join(result.message.split()),
+                           "sim_wall_time_s": result.wall_time}
+    if result.status == "ok":
+        row["metrics"] = metrics_of_run(system, task.overrides, task.out_dir, task.metrics)
+    return row
+
+
+def run_case(task: Task, system: System) -> Dict[str, Any]:
+    """Run one case; returns a summary row (never raises). Runs one at a time per process."""
+    with _ONE_RUN:
+        t0 = time.perf_counter()
+        Path(task.out_dir).mkdir(parents=True, exist_ok=True)
+        try:
+            row = _simulate(task, system)
+        except Exception as exc:  # noqa: BLE001 - a failed case is a result, not a crash
+            row = {"status": "failed", "error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
+        row.setdefault("metrics", {})
+        row.update(case_id=task.case_id, wall_time_s=time.perf_counter() - t0,
+                   worker=f"{socket.gethostname()}:{os.getpid()}")
+        return row
