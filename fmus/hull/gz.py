@@ -113,3 +113,44 @@ def calibrate_kg(range_deg: float = RANGE_OF_STABILITY_DEG) -> float:
 def metacentric_height(kg: float, beam=vessel.BEAM, draft=vessel.DRAFT) -> float:
     """Transverse GM [m] = KB + BM - KG of the upright box (BM = B^2 / (12 T))."""
     return draft / 2 + beam**2 / (12 * draft) - kg
+
+
+def gz_curve(kg: float = None, degrees=np.arange(0.0, 90.5, 0.5), block_dy=None):
+    """(heel [deg], GZ exact [m], GZ block mesh [m]) for KG [m] (default: the hull's KG)."""
+    from fmus.hull.blockmesh import BlockMesh, BlockMeshParams
+    from fmus.hull.hydrostatics import ColumnHydrostatics
+    from fmus.hull.params import KG_DEFAULT
+    kg = KG_DEFAULT if kg is None else kg
+    mesh = BlockMeshParams() if block_dy is None else BlockMeshParams(block_dy=block_dy)
+    hydro = ColumnHydrostatics(BlockMesh(mesh), None)
+    rad = np.radians(degrees)
+    return (np.asarray(degrees, float), np.array([gz_exact(a, kg) for a in rad]),
+            np.array([gz_blocks(a, kg, hydro) for a in rad]))
+
+
+def write_gz_plot(out_dir, kg: float = None):
+    """Write ``gz_curve.png`` (paper Figure 5) into ``out_dir``; returns its path."""
+    from pathlib import Path
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from fmus.hull.params import KG_DEFAULT
+    kg = KG_DEFAULT if kg is None else kg
+    deg, exact, blocks = gz_curve(kg)
+    rng = math.degrees(range_of_stability(lambda a: gz_exact(a, kg)))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(deg, exact, label="exact (polygon clipping)")
+    ax.plot(deg, blocks, "--", label="block mesh 20 x 10 x 160")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.axvline(rng, color="gray", ls=":", label=f"range of stability {rng:.1f} deg")
+    ax.set_xlabel("heel angle [deg]")
+    ax.set_ylabel("GZ [m]")
+    ax.set_title(f"Righting arm, KG = {kg:.3f} m, GM = {metacentric_height(kg):.2f} m")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    path = Path(out_dir) / "gz_curve.png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return path
