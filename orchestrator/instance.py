@@ -30,6 +30,7 @@ def _clean(text: str) -> str:
     text = " ".join(text.split())
     m = _PYTHONFMU_FATAL.match(text)
     return f"{_GENERIC}{m.group(1)}: {m.group(2) or 'unknown error'}" if m else text
+_SMALL = 8
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
@@ -79,6 +80,8 @@ class Transfer:
         o = np.zeros(self.n) if offset is None else np.asarray(offset, dtype=float)
         self.linear = bool(np.any(f != 1.0) or np.any(o != 0.0))
         self.factor, self.offset = f, o
+        self.pairs = tuple(zip(range(self.n), self.slots.tolist()))
+        self.direct = False  # True once Real outputs are read straight into the signal buffer
         self.contiguous = self.n > 0 and np.array_equal(self.slots, np.arange(self.slots[0], self.slots[0] + self.n))
 
 
@@ -162,15 +165,22 @@ class Instance:
         worst = 0
         comp = self.fmu.component
         for tr in self.sets:
+            vals = tr.values
             if tr.vtype == "Real":
-                np.take(buf, tr.slots, out=tr.values)
+                if tr.n <= _SMALL:  # scalar copies beat numpy calls for a few values
+                    for i, s in tr.pairs:
+                        vals[i] = buf[s]
+                else:
+                    np.take(buf, tr.slots, out=vals)
                 if tr.linear:
-                    tr.values *= tr.factor
-                    tr.values += tr.offset
+                    vals *= tr.factor
+                    vals += tr.offset
             else:
-                vals = buf[tr.slots] * tr.factor + tr.offset
-                tr.values[:] = np.rint(vals) if tr.vtype == "Integer" else (vals != 0)
-            worst = max(worst, tr.func(comp, tr.vr, tr.n, tr.ptr))
+                v = buf[tr.slots] * tr.factor + tr.offset
+                vals[:] = np.rint(v) if tr.vtype == "Integer" else (v != 0)
+            st = tr.func(comp, tr.vr, tr.n, tr.ptr)
+            if st > worst:
+                worst = st
         return worst
 
     def pull(self, buf: np.ndarray) -> int:
@@ -178,7 +188,9 @@ class Instance:
         worst = 0
         comp = self.fmu.component
         for tr in self.gets:
-            worst = max(worst, tr.func(comp, tr.vr, tr.n, tr.ptr))
-            if not getattr(tr, "direct", False):
+            st = tr.func(comp, tr.vr, tr.n, tr.ptr)
+            if st > worst:
+                worst = st
+            if not tr.direct:
                 buf[tr.slots] = tr.values
         return worst

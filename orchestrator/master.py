@@ -84,6 +84,7 @@ class Master:
                 inst.add_get(vtype, [variables[v].vr for v in names], slots)
                 k += len(names)
         self.buf = np.zeros(k)
+        self._zeros = np.zeros(k)
         self.real = np.zeros(k, dtype=bool)
         for (name, var), s in self.slot.items():
             self.real[s] = self.instances[name].model.variables[var].type == "Real"
@@ -179,7 +180,7 @@ class Master:
                 if st > 1:
                     self._step_fail(inst, t, "reading outputs", st)
         t_new = self.exp.start + (k + 1) * h
-        if not math.isfinite(buf.sum()):
+        if not math.isfinite(buf.dot(self._zeros)):  # 0*inf and 0*nan are nan; no overflow
             self.check_finite(t_new)
         return t_new
 

@@ -34,10 +34,11 @@ class Task:
 
 def metrics_of_run(system: System, overrides: Dict[str, Any], out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
     """Metrics of a finished run from its ``results.csv`` (parameters: ``system`` + ``overrides``)."""
-    from ..plots import read_results
+    from ..results import read_csv
     from ..runner import apply_overrides
     from .run_metrics import compute_metrics
-    return compute_metrics(apply_overrides(system, overrides), read_results(out_dir), names)
+    data = read_csv(Path(out_dir) / "results.csv")
+    return compute_metrics(apply_overrides(system, overrides), data, names)
 
 
 def _simulate(task: Task, system: System) -> Dict[str, Any]:
