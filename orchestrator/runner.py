@@ -148,8 +148,9 @@ def _run_info(system: System, out: Path, decimate: int, overrides) -> Dict[str, 
 
 def _plots(out: Path) -> str:
     """Call orchestrator.plots.plot_results(out) if that module exists; never fail the run."""
+    import importlib
     try:
-        from . import plots  # type: ignore[attr-defined]
+        plots = importlib.import_module("orchestrator.plots")
     except ImportError:
         return "skipped (orchestrator.plots not available)"
     try:
