@@ -1,0 +1,129 @@
+"""Campaign files without Dask: schema errors, case expansion, parameter-set keys, metric choice."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from orchestrator.campaign.cases import case_values, expand
+from orchestrator.campaign.run_metrics import check_metrics, compute_metrics
+from orchestrator.campaign.spec import load_campaign
+from orchestrator.cli import main as cli_main
+from orchestrator.errors import BadInput
+from orchestrator.metrics import tracking_metrics
+from orchestrator.model import ModelInfo, Variable
+from orchestrator.system import Component, Experiment, System
+from orchestrator.wiring import load_wiring
+
+
+@pytest.fixture(scope="module")
+def wiring(fixture_fmus, tmp_path_factory):
+    """Two-mass system plus a second, unconnected mass_a ``c``; set ``shared`` bound to a and c."""
+    d = tmp_path_factory.mktemp("campaign_spec")
+    doc = {"name": "two_mass", "experiment": {"start": 0.0, "stop": 0.5, "step": 0.01},
+           "parameter_sets": {"shared": {"k1": 1.0}},
+           "components": {"a": {"fmu": str(fixture_fmus["mass_a"]), "parameter_sets": ["shared"]},
+                          "b": {"fmu": str(fixture_fmus["mass_b"])},
+                          "c": {"fmu": str(fixture_fmus["mass_a"]), "parameter_sets": ["shared"],
+                                "parameters": {"m1": 2.0}}},
+           "connections": [{"from": "a.x1", "to": "b.x1"}, {"from": "b.F_c", "to": "a.F_c"}]}
+    path = d / "two_mass.json"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def write(tmp_path, wiring, **doc):
+    path = tmp_path / "camp.json"
+    path.write_text(json.dumps({"wiring": str(wiring), **doc}))
+    return path
+
+
+def test_product_zip_and_random_draws(tmp_path, wiring):
+    params = {"a.k1": [1.0, 2.0, 3.0], "b.kc": {"start": 1, "stop": 2, "num": 2},
+              "a.x1_init": {"distribution": "uniform", "low": 0.5, "high": 1.5, "seed": 7}}
+    camp = load_campaign(write(tmp_path, wiring, parameters=params, runs=2))
+    rows = case_values(camp)
+    assert len(rows) == 3 * 2 * 2
+    assert [r["b.kc"] for r in rows[:4]] == [1, 1, 2, 2]     # integral range -> ints, last grid key fastest
+    draws = [r["a.x1_init"] for r in rows]
+    assert draws[0] != draws[1] and draws[0::2] == [draws[0]] * 6   # same draw j at every grid point
+    assert all(0.5 <= v < 1.5 for v in draws)
+    assert rows == case_values(load_campaign(write(tmp_path, wiring, parameters=params, runs=2)))
+    zipped = load_campaign(write(tmp_path, wiring, combine="zip",
+                                 parameters={"a.k1": [1.0, 2.0], "b.kc": [3.0, 4.0]}))
+    assert case_values(zipped) == [{"a.k1": 1.0, "b.kc": 3.0}, {"a.k1": 2.0, "b.kc": 4.0}]
+
+
+def test_parameter_set_key_reaches_every_bound_component_unless_it_sets_the_value(tmp_path, wiring):
+    system = load_wiring(wiring)
+    camp = load_campaign(write(tmp_path, wiring, parameters={"shared.k1": [2.0], "shared.m1": [3.0]}))
+    (case,) = expand(camp, system)
+    assert case.case_id == "case_000"
+    assert case.overrides == {"a.k1": 2.0, "c.k1": 2.0, "a.m1": 3.0}   # c sets m1 itself: it wins
+    assert case.values == {"shared.k1": 2.0, "shared.m1": 3.0}
+
+
+@pytest.mark.parametrize("doc, entry", [
+    ({"parameters": {"a.k1": []}}, "parameters.a.k1"),
+    ({"parameters": {"a.k1": [1.0]}, "runs": 3}, "runs = 3"),
+    ({"parameters": {"a.k1": [1.0], "b.kc": [1.0, 2.0]}, "combine": "zip"}, "combine"),
+    ({"parameters": {"a.k1": {"distribution": "uniform", "low": 2, "high": 1, "seed": 0}}},
+     "parameters.a.k1: low"),
+    ({"parameters": {"zz.k1": [1.0]}}, "parameters.zz.k1"),
+    ({"parameters": {"a.nope": [1.0]}}, "parameters.a.nope = 1.0"),
+    ({"parameters": {"a.k1": ["soft"]}}, "parameters.a.k1 = 'soft'"),
+    ({"parameters": {"a.k1": [1.0]}, "set": {"b.kc": "x"}}, "set.b.kc"),
+    ({"parameters": {"a.k1": [1.0]}, "metrics": ["t_converge"]}, "metrics[0]"),
+    ({"parameters": {"a.k1": [1.0]}, "metrics": ["max(a.nope)"]}, "metrics[0]"),
+    ({"parameters": {"a.k1": [1.0]}, "experiment": {"stop": -1.0}}, "experiment.stop"),
+])
+def test_bad_campaign_names_file_and_entry(tmp_path, wiring, doc, entry):
+    from orchestrator.campaign.sweep import prepare
+    path = write(tmp_path, wiring, **doc)
+    with pytest.raises(BadInput) as err:
+        prepare(path, tmp_path / "out")
+    text = str(err.value)
+    assert text.startswith(f"{path}: ") and entry in text, text
+
+
+def test_cli_bad_campaign_exit_2_one_line(tmp_path, wiring, capsys):
+    path = write(tmp_path, wiring, parameters={"a.k1": [1.0]}, unknown_key=1)
+    assert cli_main(["sweep", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(path) in err and "unknown_key" in err
+    assert cli_main(["sweep", str(tmp_path / "missing.json")]) == 2
+
+
+def _var(name, causality, start=None, unit=""):
+    return Variable(name, 0, "Real" if name != "mode" else "String", causality, "fixed"
+                    if causality == "parameter" else "continuous", start, unit, f"{name} [{unit or '-'}]")
+
+
+def _track_system(params):
+    names = [("mode", "parameter", "smc"), ("Phi_2", "parameter", "0.1"), ("Phi_3", "parameter", "0.01")]
+    outs = ["e_x", "e_y", "e_psi"]
+    variables = {n: _var(n, c, s) for n, c, s in names}
+    variables.update({n: _var(n, "output", unit="m") for n in outs})
+    model = ModelInfo(Path("controller.fmu"), "g", "Controller", "Controller", variables)
+    comp = Component("controller", "controller", Path("controller.fmu"), model, params)
+    return System("track", None, "", Experiment(), {"controller": comp}, (),
+                  tuple(("controller", n) for n in outs))
+
+
+def test_tracking_metrics_use_the_runs_boundary_layers():
+    t = np.linspace(0.0, 10.0, 1001)
+    d = {"time": t, "controller.e_x": 0.5 * np.exp(-t), "controller.e_y": 0.5 * np.exp(-t),
+         "controller.e_psi": 0.02 * np.exp(-t)}
+    errors = {a: d[f"controller.e_{a}"] for a in ("x", "y", "psi")}
+    system = _track_system({"Phi_2": 0.2})      # Phi_2 set by the run, Phi_3 from the FMU start value
+    names = check_metrics(None, system, "camp.json")
+    assert "t_converge" in names and "torque_saturated_fraction" in names
+    got = compute_metrics(system, d, names)
+    want = tracking_metrics(t, errors, {"y": 0.2, "psi": 0.01})
+    assert got["t_converge"] == want["t_converge"]
+    assert_allclose(got["t_converge"], np.log(0.5 / 0.2), atol=0.011)   # e_y = 0.2 at ln 2.5 (default Phi_2 = 0.1: ln 5)
+    assert got["rms_e_psi"] == want["rms_e_psi"]
+    assert got["torque_saturated_fraction"] is None                   # sat_torque not recorded
+    with pytest.raises(BadInput, match=r"camp.json: metrics\[0\]: unknown metric 'tactical_diameter'"):
+        check_metrics(["tactical_diameter"], system, "camp.json")
