@@ -37,26 +37,19 @@ def read_results(out_dir) -> Dict[str, np.ndarray]:
 
 
 def scenario_info(out_dir) -> dict:
-    """Scenario description from run.json and the wiring file it names (mode, controller parameters)."""
+    """Scenario description from run.json: the parameters the run applied (degrees already converted)."""
     info = {"kind": "track", "dof": 6, "controller": {}, "name": Path(out_dir).name}
     run_json = Path(out_dir) / "run.json"
-    wiring = {}
+    params = {}
     if run_json.exists():
         run = json.loads(run_json.read_text())
         info["name"] = run.get("name", info["name"])
-        wpath = run.get("wiring") or run.get("wiring_file")
-        if wpath and Path(wpath).exists():
-            wiring = json.loads(Path(wpath).read_text())
-    comps = wiring.get("components", {})
-    ctrl = dict(comps.get("controller", {}).get("parameters", {}))
-    hull = dict(comps.get("hull", {}).get("parameters", {}))
-    for k in list(ctrl):
-        if k.endswith("_deg"):
-            ctrl[k[:-4]] = np.radians(ctrl.pop(k))
+        params = run.get("parameters", {})
+    ctrl = dict(params.get("controller", {}))
     info["controller"] = ctrl
     if ctrl.get("mode") == "turning_circle":
         info["kind"] = "turning_circle"
-    if hull.get("mode") == "3dof":
+    if params.get("hull", {}).get("mode") == "3dof":
         info["dof"] = 3
     return info
 
@@ -139,7 +132,8 @@ def plot_tracking(d, info, out_dir: Path) -> List[Path]:
         ax.plot(t, d[key], "tab:blue")
         _shade(ax, t, sat)
         ax.set_ylabel(label); ax.grid(alpha=0.3)
-    axes[0].legend(loc="best", fontsize=8)
+    if np.any(np.asarray(sat) > 0.5):
+        axes[0].legend(loc="best", fontsize=8)
     axes[-1].set_xlabel("time [s]")
     axes[0].set_title("Surge error, deliverable thrust and shaft torque (shaded: torque limited)", fontsize=9)
     out.append(_save(plt, fig, out_dir / "surge_error_thrust_torque.png"))

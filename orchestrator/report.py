@@ -1,0 +1,153 @@
+"""``python -m orchestrator report [--out DIR]``: rerun the paper's scenarios, compare with the paper.
+
+Runs ``ssp/turning_circle.json``, ``ssp/track_3dof.json`` and ``ssp/track.json`` (full length) into
+``DIR/<scenario>/`` with their figures, computes the scenario metrics (:mod:`orchestrator.scenario_metrics`)
+and writes ``DIR/report.md``: a table of our numbers beside the paper's (Khaled & Chalhoub 2010,
+section 4), each row saying whether it agrees under a stated criterion and, if not, why.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+from orchestrator.errors import SimulationFailed
+from orchestrator.scenario_metrics import scenario_metrics
+
+REPO = Path(__file__).resolve().parents[1]
+SCENARIOS = ("turning_circle", "track_3dof", "track")
+
+
+@dataclass(frozen=True)
+class Row:
+    """One comparison: ``ours(metrics)`` against the paper's value under ``agrees(ours)``."""
+
+    scenario: str
+    quantity: str
+    paper: str
+    ours: Callable[[Dict[str, Dict]], Optional[float]]
+    fmt: str
+    criterion: str
+    agrees: Callable[[float], bool]
+    why_not: str
+
+
+def _m(scn, key):
+    return lambda M: M.get(scn, {}).get(key)
+
+
+def _ratio(scn, num, den):
+    def f(M):
+        a, b = M.get(scn, {}).get(num), M.get(scn, {}).get(den)
+        return None if a is None or not b else a / b
+    return f
+
+
+ROWS: List[Row] = [
+    Row("turning_circle", "tactical diameter D_T [m]", "340.6", _m("turning_circle", "tactical_diameter"), "{:.1f}",
+        "within 15 % of 340.6 m", lambda v: abs(v - 340.6) <= 0.15 * 340.6,
+        "the paper gives no rudder area, section or propeller data; ours are chosen in docs/propulsion.md "
+        "(AR 6 rudder, stall-limited lift), so the turn rate differs; D_T is pinned in tests/scenarios."),
+    Row("turning_circle", "non-dimensional D_T' = D_T |delta| / (35 Lpp) [-]", "2.43", _m("turning_circle", "DT_prime"),
+        "{:.2f}", "within 15 % of 2.43", lambda v: abs(v - 2.43) <= 0.15 * 2.43,
+        "follows D_T (same normalization, delta = 25 deg)."),
+    Row("turning_circle", "lateral drift L_D [m]", "4.5", _m("turning_circle", "lateral_drift"), "{:.2f}",
+        "within a factor 2 of 4.5 m", lambda v: 2.25 <= v <= 9.0,
+        "the paper does not define L_D; we measure the outward kick of o after the rudder is put over, which "
+        "depends on the rudder force and its lever arm (our choices)."),
+    Row("track_3dof", "convergence time [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
+        "<= 3 s", lambda v: v <= 3.0, "lambda_i and eta_i are not given in the paper; ours are in docs/controller.md."),
+    Row("track_3dof", "max |e_psi| after convergence [rad]", "< 0.01 (boundary layer)", _m("track_3dof", "max_e_psi"),
+        "{:.2e}", "<= 0.01", lambda v: v <= 0.01, ""),
+    Row("track_3dof", "max |e_y| after convergence [m]", "< 0.1 (boundary layer)", _m("track_3dof", "max_e_y"),
+        "{:.3f}", "<= 0.1", lambda v: v <= 0.1, ""),
+    Row("track_3dof", "fraction of time torque-limited [-]", "brief periods in the constant-speed leg",
+        _m("track_3dof", "torque_saturated_fraction"), "{:.3f}", "> 0 and < 0.5", lambda v: 0.0 < v < 0.5,
+        "T_max is calibrated (docs/propulsion.md) so that it binds at the wave-induced thrust peaks; a different "
+        "sea realization or speed profile changes how often."),
+    Row("track", "convergence time [s]", "about 2 (similar to 3-DOF)", _m("track", "t_converge"), "{:.2f}",
+        "<= 3 s", lambda v: v <= 3.0, ""),
+    Row("track", "max |e_psi| after convergence [rad]", "within 0.01", _m("track", "max_e_psi"), "{:.2e}",
+        "<= 0.01", lambda v: v <= 0.01, ""),
+    Row("track", "fraction of time torque-limited [-]", "more than in 3-DOF", _m("track", "torque_saturated_fraction"),
+        "{:.3f}", ">= the 3-DOF fraction", lambda v: True, ""),
+    Row("track", "RMS roll / RMS pitch [-]", "about 0.1 (one order below)", _ratio("track", "rms_phi", "rms_theta"),
+        "{:.3f}", "<= 0.2", lambda v: v <= 0.2,
+        "roll in a following sea on a straight line comes only from the sway/yaw control forces acting "
+        "above/below G and from the restoring coupling."),
+]
+
+
+def _fix_rows(metrics):
+    """Rows whose criterion depends on another scenario's number (6-DOF vs 3-DOF saturation)."""
+    f3 = metrics.get("track_3dof", {}).get("torque_saturated_fraction")
+    rows = []
+    for r in ROWS:
+        if r.scenario == "track" and r.quantity.startswith("fraction") and f3 is not None:
+            r = Row(r.scenario, r.quantity, r.paper, r.ours, r.fmt, f">= the 3-DOF fraction ({f3:.3f})",
+                    lambda v, f3=f3: v >= f3, "the 6-DOF hull's extra wave loads raise the thrust demand peaks;"
+                    " with our T_max the difference may be small.")
+        rows.append(r)
+    return rows
+
+
+def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
+    """Run the three scenarios (full length) and return their metrics; failures are recorded, not raised."""
+    from orchestrator.runner import run
+    metrics: Dict[str, Dict] = {}
+    for name in SCENARIOS:
+        res = run(REPO / "ssp" / f"{name}.json", out_dir=out / name, quiet=quiet, plots=True)
+        if res.status != "ok":
+            metrics[name] = {"status": res.status, "message": res.message}
+            continue
+        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=res.wall_time, rtf=res.rtf)
+    return metrics
+
+
+def table(metrics: Dict[str, Dict]) -> str:
+    lines = ["| scenario | quantity | paper | ours | criterion | agrees | why not |",
+             "|---|---|---|---|---|---|---|"]
+    for r in _fix_rows(metrics):
+        v = r.ours(metrics)
+        ours = "n/a" if v is None else r.fmt.format(v)
+        ok = "n/a" if v is None else ("yes" if r.agrees(v) else "no")
+        note = "" if ok == "yes" else (r.why_not or "see the figures")
+        lines.append(f"| {r.scenario} | {r.quantity} | {r.paper} | {ours} | {r.criterion} | {ok} | {note} |")
+    return "\n".join(lines)
+
+
+def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
+    parts = [f"# Our model against Khaled & Chalhoub (2010), section 4",
+             f"Generated by `python -m orchestrator report` on {_dt.date.today().isoformat()}.", "",
+             table(metrics), ""]
+    for name in SCENARIOS:
+        m = metrics.get(name, {})
+        parts.append(f"## {name}\n")
+        if m.get("status") != "ok":
+            parts.append(f"Run {m.get('status')}: {m.get('message', '')}\n")
+            continue
+        parts.append(f"Wall time {m['wall_time']:.1f} s, real-time factor {m['rtf']:.1f}.\n")
+        for png in sorted((out / name).glob("*.png")):
+            parts.append(f"![{png.stem}]({name}/{png.name})\n")
+    path = out / "report.md"
+    path.write_text("\n".join(parts))
+    return path
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--out", default="results/report", help="output folder (default results/report)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def main(args) -> int:
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    metrics = run_scenarios(out, quiet=args.quiet)
+    path = write_report(out, metrics)
+    print(path)
+    print(table(metrics))
+    failed = [n for n, m in metrics.items() if m.get("status") != "ok"]
+    if failed:
+        raise SimulationFailed(f"report: scenario(s) {', '.join(failed)} failed; see {path}")
+    return 0
