@@ -20,17 +20,21 @@ the rule of docs/propulsion.md:
   branch, on which F_th falls monotonically as n_pr becomes more negative.
 
 Running minima (from x -> 0) and maxima (from x -> pi) of g are monotonic, so the bracketing
-cell is found by binary search (``numpy.searchsorted``); the root is then refined by the caller.
+cell is found by binary search (``bisect``); the root is then refined by the caller.
 No FMI imports.
 """
 from __future__ import annotations
+
+from bisect import bisect_left, bisect_right
 
 import numpy as np
 
 from fmus.propulsion.fourquadrant import ct_cq_array
 
-#: the grid ends this close to 0 and pi [rad]; below |V_pr| ~ 1e-6 m/s the caller uses V_pr = 0
-X_EDGE = 1e-8
+#: the grid ends this close to 0 and pi [rad]; closer roots use the V_pr = 0 closed form
+X_EDGE = 1e-10
+#: outside (MONOTONE_EDGE, pi - MONOTONE_EDGE) g and h are monotonic in x (checked in tests)
+MONOTONE_EDGE = np.radians(20.0)
 
 
 def _grid() -> np.ndarray:
@@ -53,23 +57,33 @@ class BranchTable:
         # nonincreasing in index: running min from the left, running max from the right
         self._neg_min_left = -np.minimum.accumulate(self.g)
         self._neg_max_right = -np.maximum.accumulate(self.g[::-1])[::-1]
+        # plain lists: bisect and scalar indexing are several times faster than numpy for scalars
+        self._xl, self._gl = self.x.tolist(), self.g.tolist()
+        self._nml, self._nmr = self._neg_min_left.tolist(), self._neg_max_right.tolist()
+        mid = (self.x > MONOTONE_EDGE) & (self.x < np.pi - MONOTONE_EDGE)
+        #: max |h| over the middle band: for T_max/(K D V^2) above it the torque root is unique
+        self.h_mid_max = float(np.max(np.abs(self.h[mid])))
 
     def thrust_bracket(self, c: float):
-        """Grid cell (x_lo, x_hi) holding the chosen root of g(x) = c, or None off the grid.
+        """Grid cell (x_a, x_b, x0) holding the chosen root of g(x) = c, or None off the grid.
+
+        x0 is the linear interpolation of g in the cell, a starting point for Newton.
 
         c >= 0: the smallest root x (largest shaft speed); c < 0: the largest root x.
         None means the root lies in (0, X_EDGE) or (pi - X_EDGE, pi): the caller then uses
-        the V_pr = 0 closed form (relative error below 1e-8).
+        the V_pr = 0 closed form (relative error ~ 2 x, below 1e-9).
         """
         if c >= 0.0:
-            i = int(np.searchsorted(self._neg_min_left, -c, side="left"))
+            i = bisect_left(self._nml, -c)
             if i == 0 or i >= len(self.x):
                 return None
-            return self.x[i - 1], self.x[i]
-        i = int(np.searchsorted(self._neg_max_right, -c, side="right")) - 1
-        if i < 0 or i >= len(self.x) - 1:
-            return None
-        return self.x[i], self.x[i + 1]
+            i -= 1
+        else:
+            i = bisect_right(self._nmr, -c) - 1
+            if i < 0 or i >= len(self.x) - 1:
+                return None
+        xa, xb, ga, gb = self._xl[i], self._xl[i + 1], self._gl[i], self._gl[i + 1]
+        return xa, xb, xa + (c - ga) * (xb - xa) / (gb - ga) if gb != ga else 0.5 * (xa + xb)
 
     def torque_bracket(self, x0: float, c_abs: float, q_sign: float):
         """Cell between x0 and the first grid point towards x = pi/2 with q_sign*h(x) <= c_abs.
@@ -90,3 +104,36 @@ class BranchTable:
         j = idx[ok[0]]
         prev = x0 if ok[0] == 0 else self.x[idx[ok[0] - 1]]
         return prev, self.x[j]
+
+
+def newton_bracketed(fd, w_neg: float, w_pos: float, w: float, tol: float = 1e-12,
+                     max_iter: int = 60) -> float:
+    """Root of f with f(w_neg) <= 0 <= f(w_pos); ``fd(w) -> (f, f')``; Newton from ``w``.
+
+    Steps leaving the current bracket are replaced by bisection, so it always converges.
+    Stops when the step is below ``tol * max(1, |w|)``.
+    """
+    if not (min(w_neg, w_pos) <= w <= max(w_neg, w_pos)):
+        w = 0.5 * (w_neg + w_pos)
+    for _ in range(max_iter):
+        f, df = fd(w)
+        if f == 0.0:
+            return w
+        if f < 0.0:
+            w_neg = w
+        else:
+            w_pos = w
+        lo, hi = (w_neg, w_pos) if w_neg < w_pos else (w_pos, w_neg)
+        if df != 0.0:
+            step = f / df
+            if abs(step) <= tol * max(1.0, abs(w)):
+                return min(hi, max(lo, w - step))
+            w_new = w - step
+            if not (lo < w_new < hi):
+                w_new = 0.5 * (lo + hi)
+        else:
+            w_new = 0.5 * (lo + hi)
+        if hi - lo <= tol * max(1.0, abs(w)):
+            return w_new
+        w = w_new
+    return w

@@ -67,20 +67,28 @@ def ct_cq(beta: float) -> tuple[float, float]:
     return pt.real, pq.real
 
 
-def ct_cq_deriv(beta: float) -> tuple[float, float, float, float]:
-    """(C_T*, C_Q*, dC_T*/dbeta, dC_Q*/dbeta) at ``beta`` [rad]; derivatives per radian.
+# derivative series: d/dbeta Re(sum c_k z^k) = Re(sum (i k c_k) z^k), same Horner loop
+_CT_D = list(zip(_CT_DESC, [1j * k * c for k, c in zip(range(N_HARMONICS, -1, -1), _CT_DESC)]))
+_CQ_D = list(zip(_CQ_DESC, [1j * k * c for k, c in zip(range(N_HARMONICS, -1, -1), _CQ_DESC)]))
 
-    d/dbeta Re(P(z)) = Re(i z P'(z)); P and P' by one Horner pass each series.
-    """
+
+def _series_deriv(beta: float, pairs) -> tuple[float, float]:
     z = cmath.exp(1j * beta)
-    pt = dpt = pq = dpq = 0j
-    for ct, cq in _PAIRS:
-        dpt = dpt * z + pt
-        pt = pt * z + ct
-        dpq = dpq * z + pq
-        pq = pq * z + cq
-    iz = 1j * z
-    return pt.real, pq.real, (iz * dpt).real, (iz * dpq).real
+    p = dp = 0j
+    for c, dc in pairs:
+        p = p * z + c
+        dp = dp * z + dc
+    return p.real, dp.real
+
+
+def ct_deriv(beta: float) -> tuple[float, float]:
+    """(C_T*, dC_T*/dbeta [1/rad]) at ``beta`` [rad] (scalar)."""
+    return _series_deriv(beta, _CT_D)
+
+
+def cq_deriv(beta: float) -> tuple[float, float]:
+    """(C_Q*, dC_Q*/dbeta [1/rad]) at ``beta`` [rad] (scalar)."""
+    return _series_deriv(beta, _CQ_D)
 
 
 def ct_cq_array(beta) -> tuple[np.ndarray, np.ndarray]:

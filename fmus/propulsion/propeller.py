@@ -27,12 +27,10 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from scipy.optimize import brentq
-
 from fmus.common.params import require_positive, require_range
 from fmus.common.vessel import RHO_WATER
-from fmus.propulsion.branches import BranchTable
-from fmus.propulsion.fourquadrant import ct_cq
+from fmus.propulsion.branches import BranchTable, newton_bracketed
+from fmus.propulsion.fourquadrant import cq_deriv, ct_cq, ct_deriv
 
 #: paper calibration (docs/propulsion.md, fmus/propulsion/calibration.py)
 D_PR = 3.0154      #: propeller diameter [m]: max thrust 5e7 N at the torque limit, u = 0
@@ -40,9 +38,8 @@ T_MAX = 2.256e7    #: shaft torque limit [N m]: paper Figure 10
 N_MAX = 230.0      #: shaft speed limit [rad/s]: binds above u ~ 4.9 m/s
 W_F = 0.1          #: wake fraction [-] (paper, after Fossen 1994)
 
-V_EPS = 1e-6       #: |V_pr| below this [m/s] is treated as zero (bollard closed form)
-_XTOL = 1e-12      #: root tolerance on w [m/s] (absolute) ...
-_RTOL = 1e-13      #: ... and relative
+V_EPS = 1e-10      #: |V_pr| below this [m/s] is treated as zero (bollard closed form)
+_RTOL = 1e-13      #: Newton stops when the step in w is below _RTOL * max(1, |w|) [m/s]
 
 
 @dataclass(frozen=True)
@@ -113,6 +110,20 @@ class Propeller:
     def _w_from_x(self, x: float, V: float) -> float:
         return abs(V) / math.tan(x) if abs(x - 0.5 * math.pi) > 1e-15 else 0.0
 
+    def _thrust_fd(self, V: float, F_cmd: float):
+        K = self.K
+        def fd(w):
+            ct, dct = ct_deriv(math.atan2(V, w))   # dbeta/dw = -V / V_r^2
+            return K * (ct * (V * V + w * w)) - F_cmd, K * (2.0 * w * ct - V * dct)
+        return fd
+
+    def _torque_fd(self, V: float, q_sign: float):
+        KD, T_max = self.KD, self.p.T_max
+        def fd(w):
+            cq, dcq = cq_deriv(math.atan2(V, w))
+            return q_sign * KD * cq * (V * V + w * w) - T_max, q_sign * KD * (2.0 * w * cq - V * dcq)
+        return fd
+
     def solve_w(self, F_cmd: float, V: float) -> float:
         """Tangential speed w [m/s] giving thrust F_cmd at advance speed V (no limits)."""
         if abs(V) < V_EPS:
@@ -121,28 +132,38 @@ class Propeller:
         cell = table.thrust_bracket(F_cmd / (self.K * V * V))
         if cell is None:
             return self._bollard_w(F_cmd, torque=False)
-        wa, wb = self._w_from_x(cell[0], V), self._w_from_x(cell[1], V)
-        f = lambda w: self.thrust_torque_w(w, V)[0] - F_cmd  # noqa: E731
-        return brentq(f, wb, wa, xtol=_XTOL, rtol=_RTOL)
+        xa, xb, x0 = cell
+        # f(w(xa)) >= 0 >= f(w(xb)) for both branches (branches.BranchTable.thrust_bracket)
+        return newton_bracketed(self._thrust_fd(V, F_cmd), self._w_from_x(xb, V),
+                                self._w_from_x(xa, V), self._w_from_x(x0, V), _RTOL)
 
     def solve_n(self, F_cmd: float, u: float) -> float:
         """Shaft speed n_pr [rad/s] giving thrust F_cmd [N] at surge speed u [m/s] (no limits)."""
         return self.solve_w(F_cmd, self.advance_speed(u)) / self.w_per_n
 
     def torque_limited_w(self, w0: float, Q0: float, V: float) -> float:
-        """w with |T_pr| = T_max reached from w0 (where |T_pr| = |Q0| > T_max) lowering |w|."""
+        """w with |T_pr| = T_max reached from w0 (where |T_pr| = |Q0| > T_max) lowering |w|.
+
+        If T_max/(K D V^2) exceeds |h| on the non-monotonic middle band the root between w0 and
+        0 is unique (branches.MONOTONE_EDGE) and Newton runs on [0, w0]; otherwise the grid is
+        scanned from w0 towards 0 for the first crossing.
+        """
         T_max = self.p.T_max
         q_sign = 1.0 if Q0 > 0 else -1.0
         if abs(V) < V_EPS:
-            return math.copysign(math.sqrt(T_max / abs(self.KD * (self._ct_0 if w0 >= 0 else
-                                                                   self._ct_pi)[1])), w0)
+            return self._bollard_w(math.copysign(T_max, q_sign), torque=True) * \
+                (1.0 if (w0 >= 0) == (q_sign > 0) else -1.0)
         table = self._tables[1.0 if V > 0 else -1.0]
-        cell = table.torque_bracket(math.atan2(abs(V), w0), T_max / (self.KD * V * V), q_sign)
+        c_abs = T_max / (self.KD * V * V)
+        fd = self._torque_fd(V, q_sign)
+        guess = w0 * math.sqrt(T_max / abs(Q0))
+        if c_abs > table.h_mid_max:
+            return newton_bracketed(fd, 0.0, w0, guess, _RTOL)
+        cell = table.torque_bracket(math.atan2(abs(V), w0), c_abs, q_sign)
         if cell is None:       # even a locked shaft needs more than T_max: hold it at n_pr = 0
             return 0.0
         wa, wb = self._w_from_x(cell[0], V), self._w_from_x(cell[1], V)
-        f = lambda w: q_sign * self.thrust_torque_w(w, V)[1] - T_max  # noqa: E731
-        return brentq(f, min(wa, wb), max(wa, wb), xtol=_XTOL, rtol=_RTOL)
+        return newton_bracketed(fd, wb, wa, 0.5 * (wa + wb), _RTOL)
 
     # ---- limit logic -----------------------------------------------------------------------
     def deliver(self, F_cmd: float, u: float) -> PropellerState:
