@@ -2,7 +2,8 @@
 
 ``ensure_built(name)`` builds ``fmus/<name>/<name>_fmu.py`` into ``build/fmus/<name>.fmu`` unless
 the FMU there carries the same source hash. The hash (sha256) covers every bundled file of ``fmus/``
-(sorted relative paths and bytes), the main script, pythonfmu's version and :data:`BUILD_FORMAT`;
+(sorted relative paths and bytes), the main script, pythonfmu's version, :data:`BUILD_FORMAT` and
+the build's own post-processing sources (build.py, mdpost.py, units.py);
 it is stored in the FMU as ``resources/source_hash.txt``. A stale FMU matters because a module already
 imported by the host wins over the FMU's bundled copy (fmi-notes.md): source and FMU must agree.
 
@@ -32,6 +33,8 @@ BUILD_DIR = REPO / "build" / "fmus"
 HASH_ENTRY = "resources/source_hash.txt"
 #: bump when the post-processing changes, so existing builds become stale
 BUILD_FORMAT = "orchestrator-build-1"
+_HERE = Path(__file__).resolve().parent
+_BUILD_SOURCES = (_HERE / "build.py", _HERE / "mdpost.py", _HERE / "units.py")
 EXCLUDE_DIRS = {"__pycache__", ".pytest_cache", ".ipynb_checkpoints", ".mypy_cache"}
 EXCLUDE_REL_DIRS = {"hull/hydrodb/cache", "hull/hydrodb/raw"}
 EXCLUDE_FILES = ("*.pyc", "*.pyo", "*~", "*.swp", ".DS_Store")
@@ -59,6 +62,8 @@ def source_hash(script: Path, package_dir: Path = FMUS_DIR) -> str:
     import pythonfmu
     h = hashlib.sha256()
     h.update(f"{BUILD_FORMAT}\0pythonfmu {pythonfmu.__version__}\0".encode())
+    for own in _BUILD_SOURCES:  # a change in the post-processing makes every build stale
+        h.update(own.read_bytes() + b"\0")
     for p in bundled_files(package_dir):
         h.update(p.relative_to(package_dir).as_posix().encode() + b"\0")
         h.update(p.read_bytes() + b"\0")

@@ -74,6 +74,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 1
+    except BrokenPipeError:  # e.g. `info hull | head`
+        sys.stderr.close()
+        return 0
 
 
 def _one_line(exc: Exception) -> str:

@@ -6,6 +6,8 @@ from pathlib import Path
 
 def add_arguments(p) -> None:
     p.add_argument("fmu", help="built FMU name (e.g. hull) or path to an .fmu")
+    p.add_argument("--markdown", action="store_true",
+                   help="inputs and outputs as a Markdown table (as in ssp/README.md)")
 
 
 def _fmt(v) -> str:
@@ -19,6 +21,9 @@ def main(args) -> int:
     path = resolve_fmu(ref, Path.cwd(), ref)
     model = read_model(path)
     deps = model.dependencies
+    if args.markdown:
+        print(markdown_table(model))
+        return 0
     print(f"{model.model_name} ({path}), GUID {model.guid}")
     rows = [("name", "causality", "type", "unit", "start", "description")]
     order = {"parameter": 0, "input": 1, "output": 2}
@@ -30,3 +35,13 @@ def main(args) -> int:
     nofeed = [o for o, d in deps.items() if d is not None and not d]
     print(f"outputs without direct feedthrough: {', '.join(nofeed) if nofeed else 'none'}")
     return 0
+
+
+def markdown_table(model) -> str:
+    """Inputs and outputs of ``model`` as a Markdown table (name, causality, type, unit, description)."""
+    lines = ["| variable | causality | type | unit | description |", "|---|---|---|---|---|"]
+    for causality in ("input", "output"):
+        for v in sorted(model.of_causality(causality), key=lambda v: v.vr):
+            desc = v.description.replace("|", "\\|")
+            lines.append(f"| `{v.name}` | {causality} | {v.type} | {v.unit or '-'} | {desc} |")
+    return "\n".join(lines)

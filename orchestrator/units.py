@@ -65,7 +65,7 @@ def base_unit(unit: str) -> Optional[Tuple[float, Dict[str, int]]]:
     factor = 1.0
     exps = [0] * len(BASE)
     for part, sign in ((num, 1), (den, -1)):
-        for tok in re.split(r"[\s*·]+", part.strip()):
+        for tok in re.split(r"[\s*.·]+", part.strip()):
             if tok in ("", "1"):
                 continue
             m = _TOKEN.match(tok)
