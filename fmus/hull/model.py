@@ -65,7 +65,8 @@ class HullModel:
         self.params = params
         self.three_dof = params.mode == "3dof"
         self.M_RB = params.mass_matrix()
-        self.A_inf = np.asarray(hydro.A_inf, float)
+        A = np.asarray(hydro.A_inf, float)
+        self.A_inf = 0.5 * (A + A.T)    # BEM asymmetry is numerical; M must be symmetric (energy)
         self.M = self.M_RB + self.A_inf
         self.D = params.damping_matrix()
         dofs = DOF3 if self.three_dof else tuple(range(6))
