@@ -21,7 +21,7 @@ Speed: the database is sampled once, at construction, on a uniform periodic grid
 ``n_headings`` encounter angles (default 72: 5 deg, the heading step of the hydrodynamic
 database), with the amplitudes A_i folded in and the unit transfer for the elevation as a
 seventh column. Each evaluation then costs one complex
-exponential per component and two (N, 7) complex matrix-vector products, linearly interpolated
+exponential per component and two (7, N) complex matrix-vector products, linearly interpolated
 in chi between the two neighbouring grid headings (linear interpolation of the complex values,
 so no phase unwrapping is needed; exact at the grid headings). No FMI imports.
 """
@@ -61,17 +61,17 @@ class WaveExcitation:
         self.table = self._build_table(database)
 
     def _build_table(self, database) -> np.ndarray:
-        """(n_headings + 1, N_active, 7) complex: A_i X_j(chi_m, w_i) and A_i; row n == row 0."""
+        """(n_headings + 1, 7, N_active) complex: A_i X_j(chi_m, w_i) and A_i; row n == row 0."""
         n, amp = self.n_headings, self._amp
-        table = np.zeros((n + 1, amp.size, 7), dtype=complex)
-        table[:, :, 6] = amp
+        table = np.zeros((n + 1, 7, amp.size), dtype=complex)
+        table[:, 6, :] = amp
         if database is not None and amp.size:
             for m in range(n):
                 x = np.asarray(database.excitation(self._wt, m * self.dchi, self.part))
                 if x.shape != (amp.size, 6):
                     raise ValueError(f"database.excitation returned shape {x.shape}, "
                                      f"expected {(amp.size, 6)}")
-                table[m, :, :6] = amp[:, None] * x
+                table[m, :6, :] = (amp[:, None] * x).T
             table[n] = table[0]
         return table
 
@@ -88,7 +88,9 @@ class WaveExcitation:
         theta = self._wt * t + self._eps - self._k * s
         e = np.exp(1j * theta)
         m, f = self.heading_weights(psi)
-        out = e @ self.table[m]
+        # einsum, not BLAS: OpenBLAS threads its gemv, which on a loaded 2-core machine costs
+        # milliseconds instead of microseconds (measured); this loop is single-threaded
+        out = np.einsum("ji,i->j", self.table[m], e)
         if f > 0.0:
-            out = (1.0 - f) * out + f * (e @ self.table[m + 1])
+            out = (1.0 - f) * out + f * np.einsum("ji,i->j", self.table[m + 1], e)
         return out[:6].real, float(out[6].real)
