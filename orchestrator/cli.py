@@ -27,7 +27,7 @@ COMMANDS: Dict[str, Tuple[str, str]] = {
     "plot": ("orchestrator.plots", "plot a results directory"),
     "report": ("orchestrator.report", "rerun the paper's scenarios and write the report"),
     "export-ssp": ("orchestrator.ssp_export", "export a wiring file to an SSP 1.0 archive"),
-    "sweep": ("orchestrator.campaign", "run a campaign of many runs (Dask)"),
+    "sweep": ("orchestrator.campaign.cli", "run a campaign of many runs (Dask)"),
 }
 
 
@@ -45,14 +45,16 @@ def _load(module: str):
         raise
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(selected: Optional[str] = None) -> argparse.ArgumentParser:
+    """The parser; only the ``selected`` command's module is imported (fast start, and one
+    broken command module cannot break the others)."""
     parser = argparse.ArgumentParser(prog="python -m orchestrator",
                                      description="Co-simulation master for the ship FMUs.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name, (module, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        mod = _load(module)
+        mod = _load(module) if name == selected else None
         if mod is not None and hasattr(mod, "add_arguments"):
             mod.add_arguments(p)
         else:
@@ -61,7 +63,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    selected = next((a for a in argv if not a.startswith("-")), None)
+    args = build_parser(selected).parse_args(argv)
     mod = _load(COMMANDS[args.command][0])
     if mod is None or not hasattr(mod, "main"):
         print(f"orchestrator {args.command}: not implemented yet", file=sys.stderr)
