@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fmus.common.kinematics import rotation_zyx
-from fmus.common.params import require_finite, require_nonnegative, require_positive
+from fmus.common.params import ParameterError, require_finite, require_nonnegative, require_positive
 from fmus.common.rigid_body import coriolis_matrix
 from fmus.common.vessel import DISPLACEMENT, LPP
 
@@ -82,7 +82,6 @@ class NominalParams:
             require_nonnegative(name, getattr(self, name), "1/s")
         M = self.mass_matrix()
         if np.linalg.det(M[1:, 1:]) <= 0.0:
-            from fmus.common.params import ParameterError
             raise ParameterError("A26", self.A26, "must keep the sway-yaw mass matrix positive definite")
 
     @property
@@ -102,13 +101,17 @@ class NominalParams:
 
 
 class ReducedOrderModel:
-    """The nominal 3-DOF model: M_hat, n_hat(nu) = (C_hat + D_hat) nu, and plant derivatives."""
+    """The 3-DOF model: M, n(nu) = (C(nu) + D) nu, and plant derivatives.
 
-    def __init__(self, params: NominalParams):
+    Built from ``params``; ``M`` (3x3) and ``D`` (3x3) override the matrices (a perturbed plant
+    in tests: its Coriolis terms follow from the given M).
+    """
+
+    def __init__(self, params: NominalParams, M=None, D=None):
         self.params = params
-        self.M = params.mass_matrix()
+        self.M = params.mass_matrix() if M is None else np.array(M, dtype=float)
         self.M_inv = np.linalg.inv(self.M)
-        self.D = params.damping_matrix()
+        self.D = params.damping_matrix() if D is None else np.array(D, dtype=float)
         self._M6 = np.zeros((6, 6))
         self._M6[np.ix_(IDX3, IDX3)] = self.M
 

@@ -52,10 +52,11 @@ _S = np.array([[0.0, -1.0], [1.0, 0.0]])
 class SmcParams:
     """Gains of the sliding-mode law, one entry per DOF (surge, sway, yaw)."""
 
-    lambdas: Tuple[float, float, float] = (1.0, 1.0, 1.0)   #: surface slopes [1/s]
+    lambdas: Tuple[float, float, float] = (2.0, 2.0, 2.0)   #: surface slopes [1/s]
     Phis: Tuple[float, float, float] = (0.1, 0.1, 0.01)     #: boundary layers [m/s, m/s, rad/s]
-    etas: Tuple[float, float, float] = (0.5, 0.5, 0.05)     #: reaching rates [m/s^2, m/s^2, rad/s^2]
-    Fs: Tuple[float, float, float] = (1.4, 0.1, 0.02)       #: uncertainty bounds [m/s^2, ..., rad/s^2]
+    etas: Tuple[float, float, float] = (0.4, 0.5, 0.05)     #: reaching rates [m/s^2, m/s^2, rad/s^2]
+    #: uncertainty bounds [m/s^2, m/s^2, rad/s^2], derived in bounds.py (docs/controller.md)
+    Fs: Tuple[float, float, float] = (1.45, 0.65, 0.075)
     formulation: str = "ned"
 
     def __post_init__(self):
