@@ -88,12 +88,15 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
     wall0 = time.perf_counter()
     bar = Progress(exp.start, exp.start + n * exp.step, enabled=not quiet and sys.stderr.isatty())
     master = Master(system, make_plan(system))
+    stop = _StopFlag()
     try:
-        with master:
+        with master, stop:
             master.initialize()
             buf, idx = master.buf, master.record_idx
             rec.add(t, buf[idx])
             for k in range(n):
+                if stop.requested:
+                    raise KeyboardInterrupt
                 t = master.step(k)
                 if (k + 1) % decimate == 0:
                     rec.add(t, buf[idx])
@@ -126,6 +129,33 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
         raise error
     return RunResult(status, out, out / "results.csv", out / "run.json", wall,
                      info["rtf"] or 0.0, k, message, 0 if status == "ok" else 1)
+
+
+class _StopFlag:
+    """Ctrl-C during a run sets a flag checked between steps, so the interrupt can never land
+    inside an FMU's Python code (pythonfmu would turn it into an FMU failure). A second Ctrl-C
+    raises KeyboardInterrupt at once. Only installed in the main thread."""
+
+    def __init__(self):
+        self.requested = False
+        self._old = None
+
+    def _handler(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self):
+        import signal
+        import threading
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        import signal
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
 
 
 def _run_info(system: System, out: Path, decimate: int, overrides) -> Dict[str, Any]:

@@ -100,3 +100,23 @@ def test_run_json_contents(two_mass, tmp_path):
     assert set(info["fmus"]) == {"a", "b"} and all(len(f["guid"]) == 36 for f in info["fmus"].values())
     assert len(info["wiring"]["sha256"]) == 64 and info["rtf"] > 0 and info["wall_time_s"] > 0
     assert_allclose(read_csv(r.csv)["time"], np.arange(0, 101, 10) * 0.01, atol=1e-12)
+
+
+def test_ctrl_c_in_a_subprocess(two_mass, tmp_path):
+    """A real SIGINT: exit 1, status interrupted, readable CSV up to the last step."""
+    import signal
+    import time
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "orchestrator", "run", str(two_mass()), "--out", str(out),
+                          "--stop-time", "100000", "--quiet"], stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and not ((out / "results.csv").exists() and
+                                          (out / "results.csv").stat().st_size > 10000):
+        time.sleep(0.2)
+    p.send_signal(signal.SIGINT)
+    err = p.communicate(timeout=60)[1]
+    assert p.returncode == 1 and "interrupted by the user" in err and len(err.strip().splitlines()) == 1, err
+    info = read_run(out)
+    assert info["status"] == "interrupted" and 0 < info["steps"] < 10_000_000
+    d = read_csv(out / "results.csv")
+    assert len(d["time"]) == info["rows"] == info["steps"] + 1
