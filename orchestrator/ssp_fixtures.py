@@ -65,23 +65,45 @@ def _make_init_aware(cls):
     return cls
 
 
-_make_init_aware({cls})
+from fmus.common.fmi_slave import ShipSlave as _ShipSlave
+for _c in [c for c in list(globals().values()) if isinstance(c, type) and issubclass(c, _ShipSlave)
+           and c is not _ShipSlave and c.__module__ == __name__]:
+    _make_init_aware(_c)
 '''
 
-CLASSES = {"mass_a": "MassA", "mass_b": "MassB"}
+FIXTURE_NAMES = ("mass_a", "mass_b")
+
+
+def build_init_aware(script: Path, out_dir: Path) -> Path:
+    """Build a copy of the ShipSlave main ``script`` with :data:`INIT_AWARE_PATCH` appended."""
+    from .build import build_script
+    src_dir = Path(out_dir) / "src"
+    src_dir.mkdir(parents=True, exist_ok=True)
+    patched = src_dir / Path(script).name
+    patched.write_text(Path(script).read_text() + INIT_AWARE_PATCH)
+    return build_script(patched, Path(out_dir))
 
 
 def build_fixture(name: str, out_dir: Path, init_aware: bool = False) -> Path:
     """Build ``tests/fixtures/<name>_fmu.py`` (optionally init-aware) into ``out_dir``."""
     from .build import build_script
     script = FIXTURES / f"{name}_fmu.py"
-    if init_aware:
-        src_dir = Path(out_dir) / "src"
-        src_dir.mkdir(parents=True, exist_ok=True)
-        patched = src_dir / script.name
-        patched.write_text(script.read_text() + INIT_AWARE_PATCH.replace("{cls}", CLASSES[name]))
-        script = patched
-    return build_script(script, Path(out_dir))
+    return build_init_aware(script, out_dir) if init_aware else build_script(script, Path(out_dir))
+
+
+def init_aware_wiring(wiring, folder) -> Path:
+    """A copy of a wiring file whose built-name FMUs are init-aware builds in ``folder/fmus``."""
+    from .build import fmu_script
+    wiring, folder = Path(wiring), Path(folder)
+    doc = json.loads(wiring.read_text())
+    for spec in doc["components"].values():
+        if not spec["fmu"].endswith(".fmu"):
+            spec["fmu"] = str(build_init_aware(fmu_script(spec["fmu"]), folder / "fmus"))
+        else:
+            spec["fmu"] = str((wiring.parent / spec["fmu"]).resolve())
+    out = folder / wiring.name
+    out.write_text(json.dumps(doc, indent=2))
+    return out
 
 
 def two_mass_doc(stop: float = 5.0, step: float = 0.01) -> Dict:
@@ -103,7 +125,7 @@ def two_mass_doc(stop: float = 5.0, step: float = 0.01) -> Dict:
 def two_mass_wiring(folder, init_aware: bool = True, stop: float = 5.0, step: float = 0.01) -> Path:
     """Write ``folder/two_mass.json`` with its fixture FMUs in ``folder/fmus/``; returns the path."""
     folder = Path(folder)
-    for name in CLASSES:
+    for name in FIXTURE_NAMES:
         build_fixture(name, folder / "fmus", init_aware=init_aware)
     path = folder / "two_mass.json"
     path.write_text(json.dumps(two_mass_doc(stop, step), indent=2))

@@ -33,13 +33,28 @@ def _last_error() -> str:
     return get_last_error_message() or "(libcosim gave no message)"
 
 
+def has_osp_step(path: Path) -> bool:
+    """True when the SSD of ``path`` declares the OSP FixedStepAlgorithm step (see ssp_read)."""
+    from .ssp_import import locate_ssd
+    from .ssp_read import experiment
+    from .ssp_safe import read_xml_file
+    ssd, _ = locate_ssd(path)
+    root, _ = read_xml_file(ssd, str(path))
+    return "step" in experiment(root, str(path))
+
+
 def open_execution(path: Path, step: Optional[float] = None):
     """A libcosim execution for an .ssp/.ssd/folder (SSP) or an OspSystemStructure.xml."""
     from libcosimpy.CosimExecution import CosimExecution
+    osp = path.name.endswith("OspSystemStructure.xml")
+    if not osp and step is None and not has_osp_step(path):
+        # libcosimpy 0.0.6 dereferences a null algorithm and segfaults in this case
+        raise BadInput(f"{path}: no step size: the SSD lacks the OSP FixedStepAlgorithm annotation "
+                       "(ssd:DefaultExperiment/ssd:Annotations); pass --step")
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.ERROR)
     try:
-        if path.name.endswith("OspSystemStructure.xml"):
+        if osp:
             return CosimExecution.from_osp_config_file(str(path))
         if step is None:
             return CosimExecution.from_ssp_file(str(path))

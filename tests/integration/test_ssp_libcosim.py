@@ -1,0 +1,124 @@
+"""The same exported SSP system in OSP's libcosim and in our master (Jacobi): same trajectory.
+
+libcosim always runs in a subprocess (orchestrator.ssp_libcosim), so a libcosimpy segfault fails a
+test instead of killing pytest.
+
+Tolerances: with FMUs that see the same inputs, the only difference left between the engines is
+the step size passed to doStep: libcosim passes t_{k+1} - t_k of its nanosecond clock converted
+to double (e.g. 0.15 - 0.14), our master the constant h; the two differ in the last bits, which
+gives ~1e-15 of the signal after 100-500 steps (measured: 1.7e-15 on the fixtures, 1.4e-15 on
+track_3dof over 5 s). The fixture bound 1e-12 leaves three decades for the accumulation; the ship
+bound is the issue's 1e-9 relative to the signal's size.
+
+FMUs built from the ShipSlave base class as it is return their *start values* when read in
+initialization mode; libcosim propagates initial values by exactly such reads, our master by
+exiting initialization in dependency order, so the two start the first step from different inputs
+(on track_3dof the actuators give no force during libcosim's first step). The cross-checks use
+FMUs built with orchestrator.ssp_fixtures.INIT_AWARE_PATCH (outputs computed when read in
+initialization mode, FMI 2.0 semantics); the xfail(strict) tests record the gap of the plain
+builds and will XPASS - and must be un-marked - once ShipSlave behaves like the patch.
+"""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("libcosimpy", reason="libcosimpy is not installed (pip install libcosimpy==0.0.6)")
+
+from orchestrator.errors import SimulationFailed  # noqa: E402
+from orchestrator.ssp_crosscheck import crosscheck, read_csv, run_libcosim_subprocess  # noqa: E402
+from orchestrator.ssp_export import export_ssp  # noqa: E402
+from orchestrator.ssp_fixtures import init_aware_wiring, two_mass_wiring  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+FIXTURE_VARS = ("a.x1", "a.v1", "b.x2", "b.F_c")
+SHIP_VARS = ("hull.x", "hull.y", "hull.psi")
+SHIP_FMUS = ("hull", "environment", "propulsion", "controller")
+
+
+def _ship_scripts_missing():
+    return [n for n in SHIP_FMUS if not (REPO / "fmus" / n / f"{n}_fmu.py").is_file()]
+
+
+@pytest.fixture(scope="module")
+def fixture_wiring(tmp_path_factory):
+    return two_mass_wiring(tmp_path_factory.mktemp("lc_two_mass"), init_aware=True)
+
+
+def test_fixture_system_agrees_with_libcosim(fixture_wiring, tmp_path):
+    check = crosscheck(fixture_wiring, tmp_path, variables=FIXTURE_VARS)
+    assert len(check.times) == 500
+    np.testing.assert_allclose(check.times, 0.01 * np.arange(1, 501), rtol=0, atol=1e-12)
+    for v in FIXTURE_VARS:
+        scale = np.max(np.abs(check.ours[v]))
+        np.testing.assert_allclose(check.libcosim[v], check.ours[v], rtol=0, atol=1e-12 * scale, err_msg=v)
+
+
+def test_ssv_parameter_files_give_the_same_libcosim_run(fixture_wiring, tmp_path):
+    inline = export_ssp(fixture_wiring, tmp_path / "inline.ssp")
+    files = export_ssp(fixture_wiring, tmp_path / "files.ssp", ssv=True)
+    for ssp in (inline, files):
+        run_libcosim_subprocess(ssp, tmp_path / f"{ssp.stem}.csv", 1.0, FIXTURE_VARS)
+    a, b = read_csv(tmp_path / "inline.csv"), read_csv(tmp_path / "files.csv")
+    for v in FIXTURE_VARS:
+        np.testing.assert_array_equal(b[v], a[v])
+    # and the parameters were applied: the default m1 = 1 would give another trajectory
+    ours = crosscheck(files, tmp_path / "cc", stop_time=1.0, variables=FIXTURE_VARS)
+    assert ours.error["a.x1"] < 1e-12
+
+
+def test_ssd_without_a_step_is_refused_before_libcosim_segfaults(fixture_wiring, tmp_path):
+    folder = export_ssp(fixture_wiring, tmp_path / "noann")
+    ssd = folder / "SystemStructure.ssd"
+    text = ssd.read_text()
+    start = text.index("<ssd:Annotations>")
+    ssd.write_text(text[:start] + text[text.index("</ssd:Annotations>") + len("</ssd:Annotations>"):])
+    r = subprocess.run([sys.executable, "-m", "orchestrator.ssp_libcosim", str(folder), "--out",
+                        str(tmp_path / "x.csv"), "--stop-time", "0.1"], capture_output=True, text=True,
+                       cwd=REPO, timeout=120)
+    assert r.returncode == 2 and "FixedStepAlgorithm" in r.stderr
+    with pytest.raises(SimulationFailed, match="libcosim run failed"):
+        run_libcosim_subprocess(folder, tmp_path / "x.csv", 0.1, FIXTURE_VARS)
+
+
+@pytest.mark.xfail(strict=True, reason="ShipSlave FMUs return start values in initialization mode; "
+                   "libcosim's initial-value propagation reads them (see module docstring)")
+def test_plain_fixture_builds_agree_with_libcosim(tmp_path):
+    wiring = two_mass_wiring(tmp_path / "plain", init_aware=False)
+    assert crosscheck(wiring, tmp_path / "cc", variables=FIXTURE_VARS).ok(1e-9)
+
+
+# ---- the ship (short track scenarios) -------------------------------------------------------------
+def _ship_check(scenario: str, tmp_path, init_aware: bool, stop: float = 5.0):
+    missing = _ship_scripts_missing()
+    if missing:
+        pytest.skip(f"FMU scripts not written yet: {', '.join(missing)}")
+    wiring = REPO / "ssp" / scenario
+    if init_aware:
+        wiring = init_aware_wiring(wiring, tmp_path / "fmus")
+    return crosscheck(wiring, tmp_path / "cc", stop_time=stop, variables=SHIP_VARS)
+
+
+def test_track_3dof_agrees_with_libcosim(tmp_path):
+    check = _ship_check("track_3dof.json", tmp_path, init_aware=True)
+    assert len(check.times) == 100
+    for v in SHIP_VARS:
+        scale = np.max(np.abs(check.ours[v]))
+        assert scale > 0, v
+        np.testing.assert_allclose(check.libcosim[v], check.ours[v], rtol=0, atol=1e-9 * scale, err_msg=v)
+
+
+@pytest.mark.slow
+def test_track_6dof_agrees_with_libcosim(tmp_path):
+    check = _ship_check("track.json", tmp_path, init_aware=True, stop=10.0)
+    for v in SHIP_VARS:
+        scale = np.max(np.abs(check.ours[v]))
+        np.testing.assert_allclose(check.libcosim[v], check.ours[v], rtol=0, atol=1e-9 * scale, err_msg=v)
+
+
+@pytest.mark.xfail(strict=True, reason="ShipSlave FMUs return start values in initialization mode: "
+                   "libcosim's first step sees no actuator force (see module docstring)")
+def test_track_3dof_plain_builds_agree_with_libcosim(tmp_path):
+    assert _ship_check("track_3dof.json", tmp_path, init_aware=False, stop=1.0).ok(1e-9)
