@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import fields
 
+from pythonfmu.enums import Fmi2Status
+
 from fmus.common.fmi_slave import ShipSlave
 from fmus.common.seastate import SeaStateParams
 from fmus.environment.current import CurrentParams
@@ -60,7 +62,10 @@ _INPUTS = (
 
 
 def _load_database():
-    """The hydrodynamic database, or None if the hull's hydrodb package is not available."""
+    """The hydrodynamic database, or None if the hull's hydrodb package is not importable.
+
+    An importable package whose data file is missing or invalid raises (initialization fails).
+    """
     try:
         from fmus.hull.hydrodb import load_database
     except ImportError:
@@ -98,7 +103,7 @@ class Environment(ShipSlave):
         database = _load_database()
         if database is None and params.sea.Hs > 0.0:
             self.log(f"{self.instance_name}: hydrodynamic database not available; "
-                     "wave excitation is zero (zeta is still computed)")
+                     "wave excitation is zero (zeta is still computed)", Fmi2Status.warning)
         self.model = EnvironmentModel(params, database)
 
     def compute_outputs(self, t):

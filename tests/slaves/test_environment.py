@@ -93,3 +93,21 @@ def test_non_finite_input_fails_the_step():
     s = start(make())
     s.psi = float("nan")
     assert s.do_step(0.0, 0.05) is False
+
+
+def test_missing_database_warns_and_zeroes_waves(monkeypatch):
+    import fmus.environment.environment_fmu as mod
+    monkeypatch.setattr(mod, "_load_database", lambda: None)
+    s = make()
+    logged = []
+    monkeypatch.setattr(s, "log", lambda msg, *a, **k: logged.append(msg))
+    start(s)
+    assert any("hydrodynamic database not available" in m for m in logged)
+    assert all(getattr(s, f"{d}_wave") == 0.0 for d in "XYZKMN")
+    assert s.zeta != 0.0
+
+
+def test_waves_present_with_the_database():
+    pytest.importorskip("fmus.hull.hydrodb")
+    s = start(make())
+    assert abs(s.M_wave) > 0.0 and abs(s.Z_wave) > 0.0   # following sea: heave and pitch excited

@@ -92,3 +92,21 @@ def test_long_waves_froude_krylov_heave_and_small_diffraction():
     assert_allclose(fk[0], -expected * math.cos(sea.phase[0]), rtol=0, atol=2e-3 * expected)
     # diffraction in long waves: a few per cent of the heave force
     assert np.abs(diffraction[:, 2]).max() < 0.1 * np.abs(total[:, 2]).max()
+
+
+def test_beam_sea_froude_krylov_sway_of_the_box():
+    # waves travelling towards starboard (chi = pi/2). Exact Froude-Krylov sway of the box:
+    # Y(t) = 2 rho g a L (1 - exp(-kT)) / k sin(kB/2) cos(w t + eps + pi/2): the pressure
+    # difference between the side walls, leading the elevation at o by 90 deg
+    # (-> rho Vol w^2 a, the fluid acceleration force, in long waves)
+    sea = SeaState(SeaStateParams(Hs=5.0, w0=0.69, wave_seed=5, n_waves=1, dw=0.6,
+                                  beta_wave=math.pi / 2))
+    w, a, eps = sea.omega[0], sea.amp[0], sea.phase[0]
+    assert 0.25 < w < 0.6
+    k = w**2 / 9.81
+    amp = 2 * 1025 * 9.81 * a * 100 * (1 - math.exp(-k * 4.8)) / k * math.sin(k * 10)
+    total, diffraction = (WaveExcitation(sea, DB, part) for part in ("total", "diffraction"))
+    for t in np.linspace(0.0, 2 * math.pi / w, 9):
+        fk = total.evaluate(t, 0.0, 0.0, 0.0)[0] - diffraction.evaluate(t, 0.0, 0.0, 0.0)[0]
+        # BEM panels (1 m) and the database's linear interpolation between 0.05 rad/s nodes
+        assert_allclose(fk[1], amp * math.cos(w * t + eps + math.pi / 2), rtol=0, atol=5e-3 * amp)
