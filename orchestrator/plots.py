@@ -14,7 +14,6 @@ Also used by ``python -m orchestrator plot RESULTS_DIR``.
 """
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 from typing import Dict, List
@@ -22,18 +21,12 @@ from typing import Dict, List
 import numpy as np
 
 from orchestrator.metrics import turning_circle_metrics
+from orchestrator.results import read_csv
 
 
 def read_results(out_dir) -> Dict[str, np.ndarray]:
-    """Columns of ``results.csv`` as float arrays keyed by header (``time``, ``inst.var``)."""
-    path = Path(out_dir) / "results.csv"
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    data = np.array([[float(v) for v in r] for r in body if len(r) == len(header)], dtype=float)
-    if data.size == 0:
-        data = np.zeros((0, len(header)))
-    return {h: data[:, i] for i, h in enumerate(header)}
+    """Columns of ``out_dir/results.csv`` as float arrays keyed by header (``time``, ``inst.var``)."""
+    return read_csv(Path(out_dir) / "results.csv")
 
 
 def scenario_info(out_dir) -> dict:
