@@ -9,7 +9,9 @@ advanced in do_step with the trapezoid rule between the previous and the current
 """
 from __future__ import annotations
 
+import numpy as np
 from pythonfmu.default_experiment import DefaultExperiment
+from pythonfmu.enums import Fmi2Status
 
 from fmus.common.fmi_slave import ShipSlave
 from fmus.controller.allocation import AllocationParams
@@ -106,9 +108,24 @@ class Controller(ShipSlave):
     def setup_model(self) -> None:
         self.model = ControllerCore(self._params())
         self.model.reset(*self._pose_nu())
+        self._checked_h = None
 
     def advance(self, t: float, h: float) -> None:
+        if h != self._checked_h:
+            self._check_step(h)
         self.model.advance(h, self._pose_nu()[1])
+
+    def _check_step(self, h: float) -> None:
+        """Warn once per step size if k_i h / Phi_i > 1: the sampled boundary layer then overshoots
+        (unstable above 2, or above 1 with a one-step delay, e.g. a Jacobi master)."""
+        self._checked_h = h
+        smc = self.model.params.smc
+        ratio = smc.k * h / np.asarray(smc.Phis)
+        if self.model.params.mode == "smc" and np.any(ratio > 1.0):
+            self.log(f"{self.instance_name}: step {h:g} s gives k_i h / Phi_i = "
+                     f"{np.array2string(ratio, precision=2)} > 1; the boundary layers may chatter or "
+                     "diverge: use a smaller step, larger Phi_i or smaller eta_i/F_i",
+                     Fmi2Status.warning)
 
     def compute_outputs(self, t: float) -> None:
         for name, value in self.model.outputs(t, *self._pose_nu()).items():

@@ -1,7 +1,7 @@
 """Nominal reduced-order (surge, sway, yaw) model used by the controller (paper eq. 20; design.md section 5).
 
 All heave, roll and pitch terms of paper eqs 1-2 are dropped; with x_G = y_G = 0 (the barge)
-the nominal plant is, in body axes about o (Fossen 2011, eq. 6.xx in 3-DOF form)::
+the nominal plant is, in body axes about o (Fossen 2011, ch. 7, the 3-DOF manoeuvring model)::
 
     M_hat nu' + C_hat(nu) nu + D_hat nu = tau,      nu = (u, v, r),  tau = (X, Y, N)
 

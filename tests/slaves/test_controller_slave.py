@@ -75,3 +75,15 @@ def test_non_finite_input_discards_step():
     c.exit_initialization_mode()
     c.u = float("nan")
     assert c.do_step(0.0, 0.05) is False
+
+
+def test_large_step_is_warned_once():
+    c = make()
+    logged = []
+    c.log = lambda msg, status=None, **kw: logged.append(msg)
+    c.exit_initialization_mode()
+    c.do_step(0.0, 0.05)
+    assert not logged                    # default gains: k h / Phi <= 1 at 0.05 s
+    c.do_step(0.05, 0.2)
+    c.do_step(0.25, 0.2)
+    assert len(logged) == 1 and "k_i h / Phi_i" in logged[0]

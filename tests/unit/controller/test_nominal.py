@@ -19,7 +19,7 @@ def test_mass_and_damping_matrices():
 
 
 def test_coriolis_closed_form():
-    """Fossen (2011) eq. 7.xx: C = [[0,0,-m22 v - m23 r],[0,0,m11 u],[m22 v + m23 r,-m11 u,0]]."""
+    """Fossen (2011) ch. 7, 3-DOF: C = [[0,0,-m22 v - m23 r],[0,0,m11 u],[m22 v + m23 r,-m11 u,0]]."""
     u, v, r = 3.0, -0.4, 0.02
     m11, m22, m23 = MODEL.M[0, 0], MODEL.M[1, 1], MODEL.M[1, 2]
     expect = np.array([[0, 0, -m22 * v - m23 * r], [0, 0, m11 * u], [m22 * v + m23 * r, -m11 * u, 0]])
