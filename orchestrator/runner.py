@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, Mapping, Optional, Union
 
-from .errors import BadInput, Interrupted, SimulationFailed
+from .errors import BadInput, SimulationFailed
 from .graph import plan as make_plan
 from .master import Master
 from .progress import Progress
@@ -80,55 +80,57 @@ def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, 
     return result
 
 
+def _loop(master: Master, rec: CsvRecorder, bar: Progress, stop: "_StopFlag", decimate: int,
+          pos: Dict[str, Any]) -> None:
+    """Initialize and step to the end; ``pos`` tracks completed steps and time for the record."""
+    master.initialize()
+    buf, idx = master.buf, master.record_idx
+    rec.add(pos["t"], buf[idx])
+    wall0 = pos["wall0"]
+    for k in range(master.exp.n_steps):
+        if stop.requested:
+            raise KeyboardInterrupt
+        t = master.step(k)
+        pos["k"], pos["t"] = k + 1, t
+        if (k + 1) % decimate == 0:
+            rec.add(t, buf[idx])
+        bar.update(t, time.perf_counter() - wall0)
+
+
 def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, quiet: bool) -> RunResult:
     exp = system.experiment
-    n = exp.n_steps
     rec = CsvRecorder(out / "results.csv", system.columns())
-    status, message, k, t, error = "ok", "", 0, exp.start, None
-    wall0 = time.perf_counter()
-    bar = Progress(exp.start, exp.start + n * exp.step, enabled=not quiet and sys.stderr.isatty())
+    pos = {"k": 0, "t": exp.start, "wall0": time.perf_counter()}
+    bar = Progress(exp.start, exp.start + exp.n_steps * exp.step, enabled=not quiet and sys.stderr.isatty())
     master = Master(system, make_plan(system))
-    stop = _StopFlag()
+    status, message, error = "failed", "unexpected error in the master (see the traceback)", None
     try:
-        with master, stop:
-            master.initialize()
-            buf, idx = master.buf, master.record_idx
-            rec.add(t, buf[idx])
-            for k in range(n):
-                if stop.requested:
-                    raise KeyboardInterrupt
-                t = master.step(k)
-                if (k + 1) % decimate == 0:
-                    rec.add(t, buf[idx])
-                bar.update(t, time.perf_counter() - wall0)
-            k = n
+        with master, _StopFlag() as stop:
+            _loop(master, rec, bar, stop, decimate, pos)
+        status, message = "ok", ""
     except SimulationFailed as exc:
-        status, message, error = "failed", str(exc), exc
-        info["where"] = {"instance": exc.instance, "time": exc.time, "step": k}
+        message = str(exc)
+        info["where"] = {"instance": exc.instance, "time": exc.time, "step": pos["k"]}
     except KeyboardInterrupt:
-        status, message = "interrupted", f"interrupted by the user at t={t:g}"
-        error = Interrupted(message, t, k)
-        info["where"] = {"instance": None, "time": t, "step": k}
+        status, message = "interrupted", f"interrupted by the user at t={pos['t']:g}"
+        info["where"] = {"instance": None, "time": pos["t"], "step": pos["k"]}
     except BadInput as exc:
-        status, message = "failed", str(exc)
+        message, error = str(exc), exc
         info["where"] = {"instance": None, "time": exp.start, "step": 0}
-        error = exc
     finally:
         bar.close()
         rec.close()
-        wall = time.perf_counter() - wall0
-        sim = k * exp.step
-        info.update(status=status, message=message, wall_time_s=wall, steps=k, sim_time_s=sim,
+        wall = time.perf_counter() - pos["wall0"]
+        sim = pos["k"] * exp.step
+        info.update(status=status, message=message, wall_time_s=wall, steps=pos["k"], sim_time_s=sim,
                     rows=rec.rows_written, rtf=sim / wall if wall > 0 else None,
                     close_problems=master.close_problems,
                     finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
-        if status == "interrupted" and error is None:
-            info["status"] = "interrupted"
         write_run_json(out / "run.json", info)
-    if isinstance(error, BadInput):
+    if error is not None:
         raise error
     return RunResult(status, out, out / "results.csv", out / "run.json", wall,
-                     info["rtf"] or 0.0, k, message, 0 if status == "ok" else 1)
+                     info["rtf"] or 0.0, pos["k"], message, 0 if status == "ok" else 1)
 
 
 class _StopFlag:

@@ -92,9 +92,16 @@ def resolve_fmu(ref: str, base: Path, where: str) -> Path:
 
 
 def load_wiring(path) -> System:
-    """Read, validate and resolve the wiring file at ``path`` (see module docstring)."""
+    """Read, validate and resolve the wiring file at ``path`` (see module docstring).
+
+    An SSP system (``.ssp`` archive, ``.ssd`` file or a folder holding one) is read by
+    :func:`orchestrator.ssp_import.load_ssp`, which applies the same checks.
+    """
     path = Path(path)
     where = str(path)
+    if path.suffix.lower() in (".ssp", ".ssd") or path.is_dir():
+        from .ssp_import import load_ssp
+        return load_ssp(path)
     try:
         raw = path.read_bytes()
     except OSError as exc:
