@@ -77,7 +77,7 @@ def run_benchmarks(n: int = 500) -> list[tuple[str, float, str]]:
     cur_us = _per_call_us(lambda k: model.current.loads(1e-3 * k, 2.0, 0.1), n)
     sea = SeaState(SeaStateParams())
     X, Y = np.meshgrid(np.arange(-47.5, 50.0, 5.0), np.arange(-9.0, 10.0, 2.0))
-    elev_us = _per_call_us(lambda k: sea.elevation(X, Y, 0.05 * k), max(n // 5, 20))
+    elev_us = _per_call_us(lambda k: sea.elevation(X, Y, 0.05 * k), max(n // 5, 2))
     rows = [
         ("environment doStep (in-process slave)", _slave_step_us(n), "us"),
         (f"wave excitation evaluate ({n_comp} components, {source})", exc_us, "us"),

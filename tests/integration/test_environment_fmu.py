@@ -61,10 +61,19 @@ def test_simulate_fmu_alone_with_default_inputs(fmu):
     assert np.all(np.isfinite(res["N_env"]))
 
 
-def test_bad_parameter_fails_initialization(fmu):
+@pytest.mark.parametrize("field, value", [("Hs", -1.0), ("w0", 0.0), ("wave_seed", -2),
+                                          ("n_waves", 0), ("beta_wave", float("nan")),
+                                          ("beta_current", float("nan")), ("wave_force", "none")])
+def test_bad_parameter_fails_initialization_naming_it(fmu, field, value):
     from fmpy.fmi1 import FMICallException
-    with pytest.raises(FMICallException):
-        simulate_fmu(fmu, stop_time=1.0, output_interval=0.5, start_values={"Hs": -1.0})
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append(message.decode() if isinstance(message, bytes) else str(message))
+    with pytest.raises(FMICallException, match="ExitInitializationMode"):
+        simulate_fmu(fmu, stop_time=1.0, output_interval=0.5, start_values={field: value},
+                     logger=logger, debug_logging=True)
+    assert any(m.startswith(f"Environment (Environment) initialization: {field} = ") for m in messages)
 
 
 def test_inputs_and_seed_through_fmi(fmu):
