@@ -70,6 +70,8 @@ class BlockMesh:
         self.z = p.draft - self.dz * (np.arange(self.nz) + 0.5)
         X, Y = np.meshgrid(xs, ys, indexing="ij")
         self.col_x, self.col_y = X.ravel(), Y.ravel()                 #: column (x, y) [m]
+        self.col_xy = np.vstack([self.col_x, self.col_y])             #: (2, n_columns) [m]
+        self.col_1xy = np.column_stack([np.ones_like(self.col_x), self.col_x, self.col_y])
 
     @property
     def n_blocks(self) -> int:

@@ -43,15 +43,15 @@ def ramp_sums(a: np.ndarray, b: float, n: int):
     if flip:                                           # mirror j -> n-1-j: decreasing ramp
         a = a + b * (n - 1)
     c = max(abs(b), 1e-300)                            # ramp a - c j
-    jf = np.floor(np.clip((a - 1.0) / c, -1.0, n - 1.0))           # last fully wet index
-    jw = np.clip(np.ceil(np.clip(a / c, -1.0, float(n))) - 1.0, jf, n - 1.0)   # last wet index
+    top = n - 1.0
+    jf = np.floor(np.minimum(np.maximum((a - 1.0) / c, -1.0), top))      # last fully wet index
+    jw = np.minimum(np.maximum(np.ceil(np.minimum(a / c, n)) - 1.0, jf), top)  # last wet index
     npart = jw - jf
     sj = 0.5 * (jf + 1.0 + jw) * npart
-    sj2 = _q(jw) - _q(jf)
     s0 = (jf + 1.0) + a * npart - c * sj
-    s1 = 0.5 * jf * (jf + 1.0) + a * sj - c * sj2
+    s1 = 0.5 * jf * (jf + 1.0) + a * sj - c * (_q(jw) - _q(jf))
     if flip:
-        s1 = (n - 1) * s0 - s1
+        s1 = top * s0 - s1
     return s0, s1
 
 
@@ -89,6 +89,8 @@ class ColumnHydrostatics:
         if self.sea is not None:
             n_nodes = int(math.ceil(2.0 * self._half / self.h)) + 4
             self.grid = ElevationGrid(self.sea, self.h, n_nodes)
+            self._offsets = self.h * np.arange(n_nodes)
+        self._z_lo, self._z_hi = p.draft - p.depth, p.draft
         self._cache = {}
 
     # ---- wave surface ----------------------------------------------------------------------
@@ -109,32 +111,27 @@ class ColumnHydrostatics:
         """Surface elevation [m] where each column pierces it (fixed-point iteration)."""
         sea, mesh = self.sea, self.mesh
         cb, sb = sea.cos_beta, sea.sin_beta
-        a_col = (cb * R[0, 0] + sb * R[1, 0]) * mesh.col_x + (cb * R[0, 1] + sb * R[1, 1]) * mesh.col_y
         s_o = cb * pos[0] + sb * pos[1]
-        bz = cb * R[0, 2] + sb * R[1, 2]
         s_min, z_nodes = self._nodes(t, s_o)
-        nodes_s = s_min + self.h * np.arange(z_nodes.size)
-        z_lo, z_hi = mesh.params.draft - mesh.params.depth, mesh.params.draft
+        s_col = (s_o - s_min) + (cb * R[0, :2] + sb * R[1, :2]) @ mesh.col_xy   # at body z = 0
+        bz = cb * R[0, 2] + sb * R[1, 2]
         r22 = R[2, 2] if abs(R[2, 2]) > 1e-9 else 1e-9
-        zc = np.zeros_like(a_col)                     # start: body z = 0 (calm waterline)
-        zeta = np.interp(s_o + a_col, nodes_s, z_nodes)
+        zeta = np.interp(s_col, self._offsets, z_nodes)
         for _ in range(self.n_iter):
-            zc = np.clip(-(h0 + zeta) / r22, z_lo, z_hi)
-            zeta = np.interp(s_o + a_col + bz * zc, nodes_s, z_nodes)
+            zc = np.minimum(np.maximum(-(h0 + zeta) / r22, self._z_lo), self._z_hi)
+            zeta = np.interp(s_col + bz * zc, self._offsets, z_nodes)
         return zeta
 
     # ---- volume and centre -----------------------------------------------------------------
     def submerged(self, R: np.ndarray, pos, t: float):
         """V_sub [m^3] and centre of buoyancy r_B (3,) [m, body axes] at pose (R, pos), time t."""
         mesh = self.mesh
-        h0 = pos[2] + R[2, 0] * mesh.col_x + R[2, 1] * mesh.col_y    # NED depth of column at z=0
+        h0 = pos[2] + R[2, :2] @ mesh.col_xy                        # NED depth of column at z=0
         zeta = 0.0 if self.sea is None else self._zeta_star(R, pos, t, h0)
         d0 = h0 + R[2, 2] * mesh.z[0] + zeta                          # depth of keel-block centroid
         s0, s1 = ramp_sums(d0 / mesh.dz + 0.5, -R[2, 2], mesh.nz)
-        S = float(s0.sum())
+        S, mx, my = (s0 @ mesh.col_1xy).tolist()
         if S <= 0.0:
             return 0.0, np.zeros(3)
-        mx = float(s0 @ mesh.col_x)
-        my = float(s0 @ mesh.col_y)
         mz = mesh.z[0] * S - mesh.dz * float(s1.sum())
         return S * mesh.v_block, np.array([mx, my, mz]) / S

@@ -47,7 +47,7 @@ class HullParams:
     damping: tuple = (1.0, 1.0, 3.0, 8.0, 8.0, 8.0)   #: (b_u, ..., b_r) [1/s]
     T_f: float = 20.0                    #: time constant of the moving average of nu [s]
     n_sub: int = 1                       #: internal sub-steps per communication step [-]
-    method: str = "rk4"                  #: "rk4" or "heun"
+    method: str = "heun"                 #: "heun" or "rk4" (convergence study: docs/hull.md)
     grid_dx: float = 0.5                 #: node spacing of the wave-elevation grid [m]
     mesh: BlockMeshParams = field(default_factory=BlockMeshParams)
 

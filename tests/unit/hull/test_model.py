@@ -93,7 +93,8 @@ def test_3dof_trajectory_equals_constrained_6dof():
     x6 = np.concatenate([x3, np.zeros(4)])
     for k in range(200):
         x3 = m3.step(k * 0.05, 0.05, x3, tau)
-        x6 = integrate(lambda t, x: constrained_6dof_rates(m6, t, x, tau), k * 0.05, x6, 0.05, 1)
+        x6 = integrate(lambda t, x: constrained_6dof_rates(m6, t, x, tau), k * 0.05, x6, 0.05, 1,
+                       m3.params.method)
     # identical equations, rounding only
     assert_allclose(x3, x6[:m3.n_state], rtol=1e-9, atol=1e-9)
 
