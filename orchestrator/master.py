@@ -47,12 +47,19 @@ class Master:
     # ---- set-up ------------------------------------------------------------------------------
     def __enter__(self) -> "Master":
         from fmpy import extract
-        for name, comp in self.system.components.items():
-            key = str(comp.path)
-            if key not in self._dirs:
-                self._dirs[key] = extract(key, tempfile.mkdtemp(prefix=f"orch_{comp.path.stem}_"))
-            self.instances[name] = Instance(name, comp.model, self._dirs[key])
-        self._layout()
+        try:
+            for name, comp in self.system.components.items():
+                key = str(comp.path)
+                if key not in self._dirs:
+                    self._dirs[key] = extract(key, tempfile.mkdtemp(prefix=f"orch_{comp.path.stem}_"))
+                try:
+                    self.instances[name] = Instance(name, comp.model, self._dirs[key])
+                except Exception as exc:  # noqa: BLE001 - fmpy: missing binary for this platform, ...
+                    raise BadInput(f"{comp.path}: cannot load FMU for instance {name}: {exc}") from None
+            self._layout()
+        except BaseException:
+            self.close()
+            raise
         return self
 
     def __exit__(self, *exc) -> None:

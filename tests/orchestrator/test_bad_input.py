@@ -149,3 +149,15 @@ def test_deg_suffix_converts_to_radians(two_mass):
     doc["components"]["a"]["parameters"] = {"x1_init_deg": 30}
     path.write_text(json.dumps(doc))
     assert math.isclose(load_wiring(path).components["a"].parameters["x1_init"], math.pi / 6)
+
+
+def test_fmu_without_binary_for_this_platform(two_mass, fixture_fmus, tmp_path, capsys):
+    import zipfile
+    broken = tmp_path / "nobin.fmu"
+    with zipfile.ZipFile(fixture_fmus["mass_a"]) as zin, zipfile.ZipFile(broken, "w") as zout:
+        for item in zin.infolist():
+            if not item.filename.startswith("binaries/"):
+                zout.writestr(item, zin.read(item.filename))
+    path = edit(two_mass, lambda d: d["components"]["a"].update(fmu=str(broken)))
+    rc, err = run_cli(capsys, "run", str(path), "--out", str(tmp_path / "o"), "--quiet")
+    assert_bad(rc, err, str(broken), "cannot load FMU for instance a")
