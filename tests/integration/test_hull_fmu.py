@@ -1,0 +1,65 @@
+"""The built hull FMU through fmpy: validates, and reproduces the in-process model bit-for-bit."""
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from fmus.common.seastate import SeaStateParams
+from fmus.hull.hull_fmu import STATES
+from fmus.hull.model import HullModel
+from fmus.hull.params import HullParams
+from fmus.hull.radiation import load_hydro
+
+build = pytest.importorskip("orchestrator.build")
+H = 0.05
+
+
+@pytest.fixture(scope="module")
+def fmu_path():
+    return str(build.ensure_built("hull"))
+
+
+def test_validates_and_describes_units(fmu_path):
+    assert validate_fmu(fmu_path) == []
+    md = read_model_description(fmu_path)
+    names = {v.name: v for v in md.modelVariables}
+    for n in STATES:
+        assert names[n].causality == "output"
+    assert names["X_env"].causality == "input" and names["mode"].causality == "parameter"
+    assert all(v.description.endswith("]") for v in md.modelVariables)
+
+
+def run_fmu(path, mode, n):
+    md = read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="hull")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setString([vr["mode"]], [mode])
+    fmu.setReal([vr["y_init"], vr["phi_init"], vr["u_init"]], [9.0, 0.05, 1.0])
+    fmu.exitInitializationMode()
+    fmu.setReal([vr["X_act"], vr["N_act"], vr["Z_env"]], [2e7, 3e7, 1e5])
+    out = []
+    for k in range(n):
+        fmu.doStep(k * H, H)
+        out.append(fmu.getReal([vr[s] for s in STATES]))
+    fmu.terminate()
+    fmu.freeInstance()
+    return np.array(out)
+
+
+@pytest.mark.parametrize("mode", ["6dof", "3dof"])
+def test_fmu_reproduces_in_process_model_bit_for_bit(fmu_path, mode):
+    n = 100
+    got = run_fmu(fmu_path, mode, n)
+    model = HullModel(HullParams(mode=mode), SeaStateParams(), load_hydro("auto"))
+    x = model.initial(np.array([0, 9.0, 0, 0.05, 0, 0, 1.0, 0, 0, 0, 0, 0]))
+    tau = np.array([2e7, 0, 1e5, 0, 0, 3e7])
+    want = []
+    for k in range(n):
+        x = model.step(k * H, H, x, tau)
+        want.append(x[:12].copy())
+    assert np.array_equal(got, np.array(want))
