@@ -145,3 +145,15 @@ def test_cli_export_of_a_bad_wiring_file_exits_2_with_one_line(tmp_path):
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1 and "nope.fmu" in r.stderr
     assert not (tmp_path / "x.ssp").exists()
+
+
+def test_osp_option_adds_the_osp_files(wiring, tmp_path):
+    with zipfile.ZipFile(export_ssp(wiring, tmp_path / "osp.ssp", osp=True)) as z:
+        names = set(z.namelist())
+        structure = etree.fromstring(z.read("OspSystemStructure.xml"))
+    assert {"OspSystemStructure.xml", "resources/MassA_OspModelDescription.xml",
+            "resources/MassB_OspModelDescription.xml"} <= names
+    ss = "{http://opensimulationplatform.com/MSMI/OSPSystemStructure}"
+    sims = [(s.get("name"), s.get("source")) for s in structure.iter(f"{ss}Simulator")]
+    assert sims == [("a", "resources/mass_a.fmu"), ("b", "resources/mass_b.fmu")]
+    assert structure.find(f"{ss}BaseStepSize").text == "0.01"
