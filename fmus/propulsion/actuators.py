@@ -74,8 +74,10 @@ def force_at(point: Tuple[float, float, float], f: Tuple[float, float, float]) -
     return (fx, fy, fz, y * fz - z * fy, z * fx - x * fz, x * fy - y * fx)
 
 
-def add(*ws: Wrench) -> Wrench:
-    return tuple(sum(c) for c in zip(*ws))  # type: ignore[return-value]
+def add(a: Wrench, b: Wrench, c: Wrench) -> Wrench:
+    """Sum of three generalized forces (explicit: this runs every step)."""
+    return (a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2],
+            a[3] + b[3] + c[3], a[4] + b[4] + c[4], a[5] + b[5] + c[5])
 
 
 class PropulsionModel:

@@ -25,6 +25,7 @@ No FMI imports.
 """
 from __future__ import annotations
 
+import math
 from bisect import bisect_left, bisect_right
 
 import numpy as np
@@ -106,15 +107,18 @@ class BranchTable:
         return prev, self.x[j]
 
 
-def newton_bracketed(fd, w_neg: float, w_pos: float, w: float, tol: float = 1e-12,
+def newton_bracketed(fd, w_neg: float, w_pos: float, w: float, tol: float = 1e-13,
                      max_iter: int = 60) -> float:
     """Root of f with f(w_neg) <= 0 <= f(w_pos); ``fd(w) -> (f, f')``; Newton from ``w``.
 
     Steps leaving the current bracket are replaced by bisection, so it always converges.
-    Stops when the step is below ``tol * max(1, |w|)``.
+    Once a Newton step is below ``sqrt(tol) * max(1, |w|)`` convergence is quadratic and the
+    error after that step is ~ |f''/(2 f')| step^2 <= ~tol |w| for the smooth thrust and torque
+    curves (f ~ w^2, f''/(2 f') ~ 1/(2 w)): the step is taken and no further evaluation is made.
     """
     if not (min(w_neg, w_pos) <= w <= max(w_neg, w_pos)):
         w = 0.5 * (w_neg + w_pos)
+    quad = math.sqrt(tol)
     for _ in range(max_iter):
         f, df = fd(w)
         if f == 0.0:
@@ -124,16 +128,13 @@ def newton_bracketed(fd, w_neg: float, w_pos: float, w: float, tol: float = 1e-1
         else:
             w_pos = w
         lo, hi = (w_neg, w_pos) if w_neg < w_pos else (w_pos, w_neg)
-        if df != 0.0:
-            step = f / df
-            if abs(step) <= tol * max(1.0, abs(w)):
-                return min(hi, max(lo, w - step))
-            w_new = w - step
-            if not (lo < w_new < hi):
-                w_new = 0.5 * (lo + hi)
-        else:
+        scale = max(1.0, abs(w))
+        w_new = w - f / df if df != 0.0 else 0.5 * (lo + hi)
+        if not (lo <= w_new <= hi):
             w_new = 0.5 * (lo + hi)
-        if hi - lo <= tol * max(1.0, abs(w)):
+        elif abs(w_new - w) <= quad * scale:
+            return w_new
+        if hi - lo <= tol * scale:
             return w_new
         w = w_new
     return w

@@ -39,7 +39,7 @@ N_MAX = 230.0      #: shaft speed limit [rad/s]: binds above u ~ 4.9 m/s
 W_F = 0.1          #: wake fraction [-] (paper, after Fossen 1994)
 
 V_EPS = 1e-10      #: |V_pr| below this [m/s] is treated as zero (bollard closed form)
-_RTOL = 1e-13      #: Newton stops when the step in w is below _RTOL * max(1, |w|) [m/s]
+_RTOL = 1e-13      #: relative root tolerance on w (branches.newton_bracketed) [-]
 
 
 @dataclass(frozen=True)

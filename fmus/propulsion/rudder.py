@@ -43,6 +43,7 @@ from typing import NamedTuple
 from fmus.common.params import require_positive, require_range, require_nonnegative
 from fmus.common.vessel import RHO_WATER, X_RUDDER, Z_RUDDER, DRAFT
 
+F_TOL = 1e-3                              #: lift shortfall below this [N] is not flagged as stall
 AR_RUDDER = 6.0                           #: aspect ratio [-] (paper)
 A_RUDDER = DRAFT ** 2 / AR_RUDDER         #: 3.84 m^2: span = draft 4.8 m, chord 0.8 m
 
@@ -136,6 +137,7 @@ class Rudder:
         f_cap = qA * self.p.C_L_max
         sat = abs(f_L_cmd) > f_cap
         f_L = math.copysign(f_cap, f_L_cmd) if sat else f_L_cmd
+        sat = sat and abs(f_L_cmd) - f_cap > F_TOL   # do not flag round-off-sized commands
         C_L = -f_L / qA if qA > 0.0 else 0.0
         alpha = C_L / self.slope
         delta = alpha - math.atan2(v_r, V_rud)

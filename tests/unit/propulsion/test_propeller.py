@@ -154,3 +154,20 @@ def test_calibration_paper_numbers():
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(ParameterError, match=field):
         PropellerParams(**{field: value})
+
+
+def test_calibration_helpers():
+    from fmus.propulsion.calibration import crossover_speed, diameter_for_max_thrust
+    D_exact = diameter_for_max_thrust(5e7, 2.256e7)
+    assert_allclose(Propeller(PropellerParams(D_pr=D_exact)).max_thrust(0.0).F_deliv, 5e7,
+                    rtol=1e-12)
+    assert abs(D_exact - D) < 5e-5                    # default is the exact value rounded
+    u_c = crossover_speed(PROP)
+    assert 4.0 < u_c < 5.2                            # speed limit above the paper's 0-4 m/s
+    assert PROP.max_thrust(u_c - 0.05).sat_torque and not PROP.max_thrust(u_c + 0.05).sat_torque
+
+
+def test_bench_reports_positive_timings():
+    from fmus.propulsion.bench import run_benchmarks
+    rows = run_benchmarks(n=50)
+    assert len(rows) == 6 and all(v > 0 and u.startswith("us") for _, v, u in rows)

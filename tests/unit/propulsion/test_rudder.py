@@ -72,6 +72,8 @@ def test_lift_saturates_at_stall_closed_loop():
     assert not s.sat_stall and s.f_L == 0.999 * cap
     s = RUD.closed_loop(1e5, 0.0, 0.0)                          # no inflow: no lift
     assert s.sat_stall and s.f_L == 0.0 and s.f_D == 0.0
+    s = RUD.closed_loop(2e-7, 0.0, 0.0)                         # round-off command: not flagged
+    assert not s.sat_stall and s.f_L == 0.0
 
 
 def test_open_loop_stall_is_continuous_and_capped():
