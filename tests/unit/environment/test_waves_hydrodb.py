@@ -110,3 +110,16 @@ def test_beam_sea_froude_krylov_sway_of_the_box():
         fk = total.evaluate(t, 0.0, 0.0, 0.0)[0] - diffraction.evaluate(t, 0.0, 0.0, 0.0)[0]
         # BEM panels (1 m) and the database's linear interpolation between 0.05 rad/s nodes
         assert_allclose(fk[1], amp * math.cos(w * t + eps + math.pi / 2), rtol=0, atol=5e-3 * amp)
+
+
+@pytest.mark.parametrize("chi, dofs", [(0.0, [0, 2, 4]), (math.pi / 2, [1, 2, 3])])
+def test_force_variance_follows_the_response_spectrum(chi, dofs):
+    # a long record at a fixed point: var F_j = sum_i |X_j(chi, w_i)|^2 A_i^2 / 2 (the cross
+    # terms of distinct frequencies average out over 3 h >> 2 pi / dw = 628 s)
+    sea = SeaState(SeaStateParams(wave_seed=4, beta_wave=chi))
+    exc = WaveExcitation(sea, DB, "total")
+    F = np.array([exc.evaluate(t, 0.0, 0.0, 0.0)[0] for t in np.arange(0.0, 3 * 3600.0, 0.5)])
+    X = DB.excitation(sea.omega, chi, "total")
+    var = 0.5 * np.sum(np.abs(X) ** 2 * sea.amp[:, None] ** 2, axis=0)
+    # as for the elevation record (test_seastate: within ~0.1 %), allow 2 %
+    assert_allclose(F[:, dofs].var(axis=0), var[dofs], rtol=0.02)
