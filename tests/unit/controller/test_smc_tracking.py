@@ -100,9 +100,10 @@ def test_parameter_errors_inside_bounds_stay_inside(sign):
     check_reach_and_stay(rec, predicted_reach(rec))
 
 
-def test_equivalent_control_alone_tracks_nominal_model_exactly():
-    """k = 0, start on the trajectory, control evaluated continuously inside RK4: e at round-off."""
-    smc = SmcParams(etas=(0.0, 0.0, 0.0), Fs=(0.0, 0.0, 0.0), formulation="paper")
+@pytest.mark.parametrize("formulation", ["paper", "ned"])
+def test_equivalent_control_alone_tracks_nominal_model_exactly(formulation):
+    """k = 0, start on the trajectory, control evaluated continuously inside RK4: e at noise level."""
+    smc = SmcParams(etas=(0.0, 0.0, 0.0), Fs=(0.0, 0.0, 0.0), formulation=formulation)
     traj = TrajectoryParams()
     model = ReducedOrderModel(NominalParams())
 
@@ -115,8 +116,9 @@ def test_equivalent_control_alone_tracks_nominal_model_exactly():
     for k in range(2000):
         z = rk4_step(rhs, k * H, z, H)
         err = max(err, np.abs(z[:3] - desired(traj, (k + 1) * H).p).max())
-    # RK4 local error of a C1 trajectory: O(h^5 u_d'''') ~ 1e-9 m; round-off on 250 m ~ 1e-13
-    assert err < 1e-6
+    # RK4 truncation where u_d'' jumps (phase boundaries of the profile): measured 3.6e-9 m
+    # over 250 m; anything structural (a wrong term in a_eq) gives errors of mm or more
+    assert err < 1e-7
 
 
 def test_formulations_agree_near_zero_heading():
@@ -138,3 +140,49 @@ def test_line_at_90_deg_only_ned_formulation_tracks():
         err[f] = np.hypot(rec["e_x"], rec["e_y"]).max()
     assert err["ned"] < 0.05       # Phi/lambda
     assert err["paper"] > 100.0    # integrals of body velocities are not NED positions at 90 deg
+
+
+def _continuous_loop(smc, traj, z0, t_end):
+    """Closed loop with the law evaluated inside RK4 (continuous-time control), nominal plant."""
+    model = ReducedOrderModel(NominalParams())
+
+    def law(t, z):
+        return control_law(model, smc, desired(traj, t), (z[6:], z[:3], z[3:6]))
+
+    def rhs(t, z):
+        return np.concatenate([model.plant_derivatives(z[:6], law(t, z).tau), z[3:6]])
+
+    z, s = np.array(z0, dtype=float), []
+    n = int(round(t_end / 0.01))
+    for k in range(n + 1):
+        s.append(law(k * 0.01, z).s)
+        z = rk4_step(rhs, k * 0.01, z, 0.01)
+    return np.arange(n + 1) * 0.01, np.array(s)
+
+
+def _ideal_s(t, s0, k, phi):
+    """Solution of s' = -k sat(s/phi): linear reaching at rate k, then exponential at k/phi."""
+    t1 = max(abs(s0) - phi, 0.0) / k
+    s_in = np.sign(s0) * min(abs(s0), phi) * np.exp(-(k / phi) * np.maximum(t - t1, 0.0))
+    return np.where(t < t1, s0 - np.sign(s0) * k * t, s_in)
+
+
+@pytest.mark.parametrize("formulation, psi_line", [("ned", 0.8), ("paper", 0.0)])
+def test_sliding_dynamics_exact_on_nominal_model(formulation, psi_line):
+    """On the nominal plant s_i' = -k_i sat(s_i/Phi_i) exactly, in both formulations, including
+    the rotation/coupling terms of "ned" (line at 0.8 rad, heading error 0.3 rad, offset 2 m)."""
+    smc = replace(PAR.smc, formulation=formulation)
+    traj = replace(PAR.trajectory, psi_line=psi_line, t_start=0.0)
+    pose0 = np.array([1.0, 9.0 - 2.0 * np.cos(psi_line), psi_line + 0.3])
+    z0 = np.concatenate([pose0, np.zeros(3), pose0])
+    t, s = _continuous_loop(smc, traj, z0, 6.0)
+    for i in range(3):
+        k, phi = smc.k[i], smc.Phis[i]
+        ideal = _ideal_s(t, s[0, i], k, phi)
+        t1 = max(abs(s[0, i]) - phi, 0.0) / k
+        reach = t < t1 - 0.015     # reaching phase, before the RK4 step through sat's kink
+        # reaching: s is linear in t, which RK4 integrates to round-off on |s0| ~ 1-4 m/s
+        np.testing.assert_allclose(s[reach, i], ideal[reach], atol=1e-7, err_msg=str(i))
+        # the kink step (s'' jumps by k^2/Phi) loses RK4's order and its error is carried into
+        # the exponential phase: measured < 4e-4 Phi_i
+        np.testing.assert_allclose(s[:, i], ideal, atol=1e-3 * phi, err_msg=str(i))
