@@ -1,0 +1,56 @@
+"""The exported SSP in Ecos (ecospy, a second independent engine) agrees with our master (Jacobi).
+
+Ecos runs in a subprocess (orchestrator.ssp_ecos). Ecos advances its clock by adding h each step
+(its time after 100 steps differs from 100 h by ~1e-14 s), so agreement is not bit-exact in
+general; measured: 0 on the fixtures, 2.5e-15 of the signal on track_3dof over 5 s. Bounds: 1e-12
+on the fixtures, the issue's 1e-9 on the ship. FMUs are the init-aware builds (see
+test_ssp_libcosim.py for why).
+"""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("ecospy", reason="ecospy is not installed (pip install ecospy==0.7.2; apt-get install libtbb12)")
+
+from orchestrator.runner import run  # noqa: E402
+from orchestrator.ssp_crosscheck import read_csv  # noqa: E402
+from orchestrator.ssp_export import export_ssp  # noqa: E402
+from orchestrator.ssp_fixtures import init_aware_wiring, two_mass_wiring  # noqa: E402
+from orchestrator.ssp_import import load_ssp  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _ecos_vs_ours(wiring: Path, tmp_path: Path, variables, stop: float, bound: float):
+    ssp = export_ssp(wiring, tmp_path / "system.ssp")
+    system = load_ssp(ssp)
+    h = system.experiment.step
+    cmd = [sys.executable, "-m", "orchestrator.ssp_ecos", str(ssp), "--out", str(tmp_path / "ecos.csv"),
+           "--stop-time", repr(stop), "--step", repr(h)] + [a for v in variables for a in ("--var", v)]
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    ours = read_csv(run(system, out_dir=tmp_path / "ours", stop_time=stop, algorithm="jacobi").csv)
+    ecos = read_csv(tmp_path / "ecos.csv")
+    n = int(round(stop / h))
+    assert len(ecos["time"]) == n
+    np.testing.assert_allclose(ecos["time"], ours["time"][1:], rtol=0, atol=1e-9 * h)
+    for v in variables:
+        scale = np.max(np.abs(ours[v][1:]))
+        np.testing.assert_allclose(ecos[v], ours[v][1:], rtol=0, atol=bound * scale, err_msg=v)
+
+
+def test_fixture_system_agrees_with_ecos(tmp_path):
+    wiring = two_mass_wiring(tmp_path / "w", init_aware=True)
+    _ecos_vs_ours(wiring, tmp_path, ("a.x1", "b.x2", "b.F_c"), 5.0, 1e-12)
+
+
+def test_track_3dof_agrees_with_ecos(tmp_path):
+    missing = [n for n in ("hull", "environment", "propulsion", "controller")
+               if not (REPO / "fmus" / n / f"{n}_fmu.py").is_file()]
+    if missing:
+        pytest.skip(f"FMU scripts not written yet: {', '.join(missing)}")
+    wiring = init_aware_wiring(REPO / "ssp" / "track_3dof.json", tmp_path / "w")
+    _ecos_vs_ours(wiring, tmp_path, ("hull.x", "hull.y", "hull.psi"), 5.0, 1e-9)
