@@ -19,7 +19,7 @@ from typing import Any, Callable, Dict, Iterator, List, Optional
 
 from ..errors import BadInput
 from ..system import System
-from .worker import Task, run_case
+from .worker import PreloadPlugin, Task, run_case
 
 
 @contextlib.contextmanager
@@ -40,7 +40,7 @@ def dask_client(workers: Optional[int] = None, scheduler: Optional[str] = None) 
     n = workers or os.cpu_count() or 1
     if n < 1:
         raise BadInput(f"--workers {n}: must be >= 1")
-    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         yield client
 
@@ -63,6 +63,7 @@ def run_tasks(client: Any, system: System, tasks: List[Task], on_row: Callable[[
     from distributed import as_completed
     if not tasks:
         return
+    client.register_plugin(PreloadPlugin())
     shared = client.scatter(system, broadcast=True)
     futures = {client.submit(run_case, t, shared, pure=False, key=f"run-{t.case_id}-{os.urandom(4).hex()}"): t
                for t in tasks}

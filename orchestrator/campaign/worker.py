@@ -7,6 +7,12 @@ was started with more threads. Each run creates, initializes and frees its own F
 (:func:`orchestrator.runner.run`), so runs in one worker process follow each other cleanly.
 
 The task never raises: any failure comes back as a row with ``status`` "failed" and the error.
+
+Native libraries are loaded in the worker's main thread first (:func:`preload`, run by
+:class:`PreloadPlugin` when a worker starts): scipy's bundled libgfortran, when first loaded from a
+task thread (the FMUs import scipy.interpolate/optimize), corrupts the heap at process exit
+("free(): corrupted unsorted chunks", SIGABRT in libgfortran's close_units, measured here in about
+half of the worker exits); loaded from the main thread it does not.
 """
 from __future__ import annotations
 
@@ -21,6 +27,34 @@ from typing import Any, Dict, Optional, Sequence
 from ..system import System
 
 _ONE_RUN = threading.Lock()
+#: third-party modules with native libraries that the FMUs use (imported by preload())
+PRELOAD = ("numpy", "scipy.interpolate", "scipy.optimize", "scipy.linalg", "scipy.special", "fmpy.fmi2")
+
+
+def preload() -> str:
+    """Import :data:`PRELOAD` (call from the process's main thread); returns the thread's name."""
+    import importlib
+    for name in PRELOAD:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
+    return threading.current_thread().name
+
+
+try:
+    from distributed.diagnostics.plugin import WorkerPlugin
+except ImportError:  # dask not installed: the plugin is never used
+    WorkerPlugin = object  # type: ignore[misc,assignment]
+
+
+class PreloadPlugin(WorkerPlugin):  # type: ignore[misc,valid-type]
+    """Runs :func:`preload` on each worker as it starts (on its event loop: the main thread)."""
+
+    name = "shipfmu-preload"
+
+    def setup(self, worker) -> None:
+        self.thread = preload()
 
 
 @dataclass(frozen=True)

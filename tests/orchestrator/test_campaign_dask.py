@@ -27,7 +27,7 @@ METRICS = ["final(a.x1)", "maxabs(b.F_c)", "rms(b.x2)", "min(a.v1)"]
 @pytest.fixture(scope="module")
 def cluster():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as c, distributed.Client(c) as client:
+                                  dashboard_address=":0") as c, distributed.Client(c) as client:
         yield c, client
 
 
