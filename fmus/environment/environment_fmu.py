@@ -7,13 +7,12 @@ environmental generalized force ``X_env..N_env``, each contribution (``X_wave..N
 o, computed at time t from t and the inputs (direct feedthrough, no state). ``r`` is accepted
 for the interface but unused: the OCIMF-form current and Isherwood wind loads depend only on
 the relative velocity of o. The hydrodynamic database is loaded from the bundled
-``fmus.hull.hydrodb``.
+``fmus.hull.hydrodb`` (not needed, and not loaded, when Hs = 0); if it cannot be loaded,
+initialization fails with the reason rather than running without wave excitation.
 """
 from __future__ import annotations
 
 from dataclasses import fields
-
-from pythonfmu.enums import Fmi2Status
 
 from fmus.common.fmi_slave import ShipSlave
 from fmus.common.seastate import SeaStateParams
@@ -62,14 +61,8 @@ _INPUTS = (
 
 
 def _load_database():
-    """The hydrodynamic database, or None if the hull's hydrodb package is not importable.
-
-    An importable package whose data file is missing or invalid raises (initialization fails).
-    """
-    try:
-        from fmus.hull.hydrodb import load_database
-    except ImportError:
-        return None
+    """The hydrodynamic database (bundled ``fmus.hull.hydrodb``); a failure fails initialization."""
+    from fmus.hull.hydrodb import load_database
     return load_database()
 
 
@@ -100,10 +93,8 @@ class Environment(ShipSlave):
         params = EnvironmentParams(sea=self._params(SeaStateParams), wind=self._params(WindParams),
                                    current=self._params(CurrentParams), wave_force=self.wave_force,
                                    n_headings=self.n_headings)
-        database = _load_database()
-        if database is None and params.sea.Hs > 0.0:
-            self.log(f"{self.instance_name}: hydrodynamic database not available; "
-                     "wave excitation is zero (zeta is still computed)", Fmi2Status.warning)
+        # a calm sea needs no transfer functions (and initializes faster)
+        database = _load_database() if params.sea.Hs > 0.0 else None
         self.model = EnvironmentModel(params, database)
 
     def compute_outputs(self, t):

@@ -95,16 +95,19 @@ def test_non_finite_input_fails_the_step():
     assert s.do_step(0.0, 0.05) is False
 
 
-def test_missing_database_warns_and_zeroes_waves(monkeypatch):
+def test_missing_database_fails_initialization(monkeypatch):
     import fmus.environment.environment_fmu as mod
-    monkeypatch.setattr(mod, "_load_database", lambda: None)
+
+    def missing():
+        raise ImportError("no module named fmus.hull.hydrodb")
+    monkeypatch.setattr(mod, "_load_database", missing)
     s = make()
-    logged = []
-    monkeypatch.setattr(s, "log", lambda msg, *a, **k: logged.append(msg))
-    start(s)
-    assert any("hydrodynamic database not available" in m for m in logged)
-    assert all(getattr(s, f"{d}_wave") == 0.0 for d in "XYZKMN")
-    assert s.zeta != 0.0
+    s.setup_experiment(0.0)
+    with pytest.raises(ImportError):
+        s.exit_initialization_mode()
+    # a calm sea does not need the database
+    s = start(make(Hs=0.0))
+    assert all(getattr(s, f"{d}_wave") == 0.0 for d in "XYZKMN") and s.zeta == 0.0
 
 
 def test_waves_present_with_the_database():
