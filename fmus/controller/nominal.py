@@ -112,6 +112,8 @@ class ReducedOrderModel:
         self.M = params.mass_matrix() if M is None else np.array(M, dtype=float)
         self.M_inv = np.linalg.inv(self.M)
         self.D = params.damping_matrix() if D is None else np.array(D, dtype=float)
+        if self.M[0, 1] != 0.0 or self.M[0, 2] != 0.0 or not np.allclose(self.M, self.M.T):
+            raise ValueError("M must be symmetric with surge decoupled (x_G = 0, port-starboard symmetry)")
         self._M6 = np.zeros((6, 6))
         self._M6[np.ix_(IDX3, IDX3)] = self.M
 
@@ -121,10 +123,16 @@ class ReducedOrderModel:
         nu6[list(IDX3)] = nu
         return coriolis_matrix(self._M6, nu6)[np.ix_(IDX3, IDX3)]
 
-    def n(self, nu: np.ndarray) -> np.ndarray:
-        """Velocity-dependent nominal loads (C_hat(nu) + D_hat) nu (3,) [N, N, N m]."""
-        nu = np.asarray(nu, dtype=float)
-        return self.coriolis(nu) @ nu + self.D @ nu
+    def n(self, nu) -> np.ndarray:
+        """Velocity-dependent nominal loads (C_hat(nu) + D_hat) nu (3,) [N, N, N m].
+
+        C_hat(nu) nu in closed form (equal to :meth:`coriolis`, tested; this is the hot path):
+        (-(m22 v + m23 r) r, m11 u r, (m22 v + m23 r) u - m11 u v).
+        """
+        u, v, r = (float(q) for q in nu)
+        M = self.M
+        b = M[1, 1] * v + M[1, 2] * r
+        return np.array([-b * r, M[0, 0] * u * r, b * u - M[0, 0] * u * v]) + self.D @ (u, v, r)
 
     def f_hat(self, nu: np.ndarray) -> np.ndarray:
         """Nominal drift acceleration -M_hat^-1 (C_hat + D_hat) nu (3,) [m/s^2, m/s^2, rad/s^2]."""

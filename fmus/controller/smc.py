@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple, Tuple
 
 import numpy as np
@@ -45,7 +46,6 @@ from .nominal import ReducedOrderModel
 from .trajectory import Desired
 
 FORMULATIONS = ("paper", "ned")
-_S = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,7 @@ class SmcParams:
             require_nonnegative(f"F_{i + 1}", self.Fs[i], units[1][i])
         require_choice("formulation", self.formulation, FORMULATIONS)
 
-    @property
+    @cached_property
     def k(self) -> np.ndarray:
         """Switching gains k_i = F_i + eta_i [m/s^2, m/s^2, rad/s^2]."""
         return np.asarray(self.Fs, dtype=float) + np.asarray(self.etas, dtype=float)
@@ -102,22 +102,32 @@ def _paper(smc: SmcParams, des: Desired, integrals: np.ndarray, nu: np.ndarray):
     return a, e, e_dot, s
 
 
+def _sat(x: float) -> float:
+    return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
+
+
 def _ned(smc: SmcParams, des: Desired, pose: np.ndarray, nu: np.ndarray):
-    lam, k, Phi = np.asarray(smc.lambdas), smc.k, np.asarray(smc.Phis)
-    psi, r = pose[2], nu[2]
-    c, sn = math.cos(psi), math.sin(psi)
-    RT = np.array([[c, sn], [-sn, c]])
-    e12 = RT @ (pose[:2] - des.p[:2])
-    w = RT @ des.p_dot[:2]
-    e12_dot = nu[:2] - w - r * (_S @ e12)
-    e3 = float(wrap_angle(psi - des.p[2]))
-    e3_dot = r - des.p_dot[2]
-    s = np.array([*(e12_dot + lam[:2] * e12), e3_dot + lam[2] * e3])
-    sw = -k * sat(s / Phi)
-    a3 = des.p_ddot[2] - lam[2] * e3_dot + sw[2]
-    a12 = (-r * (_S @ w) + RT @ des.p_ddot[:2] + a3 * (_S @ e12) + r * (_S @ e12_dot)
-           - lam[:2] * e12_dot + sw[:2])
-    return np.array([*a12, a3]), np.array([*e12, e3]), np.array([*e12_dot, e3_dot]), s
+    """The "ned" law in scalars (module docstring): S v = (-v_2, v_1), R^T = [[c, s], [-s, c]]."""
+    (l1, l2, l3), (P1, P2, P3) = smc.lambdas, smc.Phis
+    k1, k2, k3 = smc.k
+    u, v, r = (float(q) for q in nu)
+    c, sn = math.cos(pose[2]), math.sin(pose[2])
+    dx, dy = pose[0] - des.p[0], pose[1] - des.p[1]
+    e1, e2 = c * dx + sn * dy, -sn * dx + c * dy                     # R^T (p - p_d)
+    w1 = c * des.p_dot[0] + sn * des.p_dot[1]                         # w = R^T p_d'
+    w2 = -sn * des.p_dot[0] + c * des.p_dot[1]
+    q1 = c * des.p_ddot[0] + sn * des.p_ddot[1]                       # R^T p_d''
+    q2 = -sn * des.p_ddot[0] + c * des.p_ddot[1]
+    e1d, e2d = u - w1 + r * e2, v - w2 - r * e1                       # nu - w - r S e
+    e3 = float(wrap_angle(pose[2] - des.p[2]))
+    e3d = r - des.p_dot[2]
+    s1, s2, s3 = e1d + l1 * e1, e2d + l2 * e2, e3d + l3 * e3
+    a3 = des.p_ddot[2] - l3 * e3d - k3 * _sat(s3 / P3)
+    # nu_12' = -r S w + R^T p_d'' + a3 S e + r S e' - lambda e' - k sat(s / Phi)
+    a1 = r * w2 + q1 - a3 * e2 - r * e2d - l1 * e1d - k1 * _sat(s1 / P1)
+    a2 = -r * w1 + q2 + a3 * e1 + r * e1d - l2 * e2d - k2 * _sat(s2 / P2)
+    return (np.array([a1, a2, a3]), np.array([e1, e2, e3]), np.array([e1d, e2d, e3d]),
+            np.array([s1, s2, s3]))
 
 
 def control_law(model: ReducedOrderModel, smc: SmcParams, des: Desired,

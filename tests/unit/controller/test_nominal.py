@@ -27,6 +27,15 @@ def test_coriolis_closed_form():
     np.testing.assert_allclose(C, expect, rtol=1e-14, atol=1e-6)
     nu = np.array([u, v, r])
     assert abs(nu @ C @ nu) < 1e-6 * np.abs(C).max()   # skew: no power
+    # the closed-form hot path n(nu) equals C(nu) nu + D nu from the shared coriolis_matrix
+    np.testing.assert_allclose(MODEL.n(nu), C @ nu + MODEL.D @ nu, rtol=1e-13)
+
+
+def test_coupled_surge_mass_rejected():
+    M = MODEL.M.copy()
+    M[0, 2] = M[2, 0] = 1e6
+    with pytest.raises(ValueError, match="surge decoupled"):
+        ReducedOrderModel(PAR, M=M)
 
 
 def test_force_accel_inverse_and_plant_kinematics():
