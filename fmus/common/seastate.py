@@ -123,14 +123,15 @@ class ElevationGrid:
         self._CS = np.ascontiguousarray(np.hstack([np.cos(kjh), np.sin(kjh)]), dtype=np.float32)
         self._buf = np.empty(2 * sea.k.size, dtype=np.float32)
 
-    def nodes(self, t: float, s_min: float) -> np.ndarray:
-        """Exact elevations [m] at the nodes ``s_min + j h`` at time ``t`` [s] (length n)."""
+    def nodes(self, t: float, s_min: float, n_used: int | None = None) -> np.ndarray:
+        """Exact elevations [m] at the nodes ``s_min + j h``, j < n_used (default all), time t [s]."""
         sea = self.sea
         theta = sea.omega * t + sea.phase - sea.k * s_min
         n = sea.k.size
         self._buf[:n] = sea.amp * np.cos(theta)
         self._buf[n:] = sea.amp * np.sin(theta)
-        return (self._CS @ self._buf).astype(float)
+        cs = self._CS if n_used is None else self._CS[:n_used]
+        return (cs @ self._buf).astype(float)
 
     def along(self, s, t: float, s_min: float) -> np.ndarray:
         """Interpolated elevation [m] at ``s`` [m] (inside the window) using the nodes at ``s_min``."""

@@ -87,39 +87,50 @@ class ColumnHydrostatics:
         # half extent of the hull in any horizontal direction, plus a margin of two nodes
         self._half = 0.5 * math.hypot(p.length, p.beam) + p.depth + 2.0 * self.h
         if self.sea is not None:
-            n_nodes = int(math.ceil(2.0 * self._half / self.h)) + 4
+            n_nodes = int(math.ceil(2.0 * self._half / self.h)) + 8   # >= any window of _nodes
             self.grid = ElevationGrid(self.sea, self.h, n_nodes)
             self._offsets = self.h * np.arange(n_nodes)
         self._z_lo, self._z_hi = p.draft - p.depth, p.draft
+        self._z_abs = max(abs(self._z_lo), abs(self._z_hi))
         self._cache = {}
 
     # ---- wave surface ----------------------------------------------------------------------
-    def _nodes(self, t: float, s_c: float):
-        """Grid start and node values covering the hull around projected position ``s_c``."""
+    def _nodes(self, t: float, lo: float, hi: float):
+        """Grid start and node values covering projected positions [lo, hi] [m] at time t.
+
+        The start is rounded down to a multiple of 4 h so that the RK stages of one step (which
+        move the ship by centimetres) share the cached nodes; the window only spans the hull's
+        extent along the wave direction (the full length in head/following seas, the beam in beam
+        seas).
+        """
         q = 4.0 * self.h
-        s_min = math.floor((s_c - self._half) / q) * q
+        s_min = math.floor(lo / q) * q
+        n = min(int(math.ceil((hi - s_min) / self.h)) + 2, self.grid.n)
         key = (t, s_min)
-        z = self._cache.get(key)
-        if z is None:
+        hit = self._cache.get(key)
+        if hit is None or hit.size < n:
             if len(self._cache) > 8:
                 self._cache.clear()
-            z = self.grid.nodes(t, s_min)
-            self._cache[key] = z
-        return s_min, z
+            hit = self.grid.nodes(t, s_min, n)
+            self._cache[key] = hit
+        return s_min, hit
 
     def _zeta_star(self, R, pos, t, h0):
         """Surface elevation [m] where each column pierces it (fixed-point iteration)."""
         sea, mesh = self.sea, self.mesh
         cb, sb = sea.cos_beta, sea.sin_beta
         s_o = cb * pos[0] + sb * pos[1]
-        s_min, z_nodes = self._nodes(t, s_o)
-        s_col = (s_o - s_min) + (cb * R[0, :2] + sb * R[1, :2]) @ mesh.col_xy   # at body z = 0
+        s_rel = (cb * R[0, :2] + sb * R[1, :2]) @ mesh.col_xy     # column at body z = 0, from o
         bz = cb * R[0, 2] + sb * R[1, 2]
+        tilt = abs(bz) * self._z_abs + self.h                       # column drift along s
+        s_min, z_nodes = self._nodes(t, s_o + s_rel.min() - tilt, s_o + s_rel.max() + tilt)
+        s_col = s_rel + (s_o - s_min)
         r22 = R[2, 2] if abs(R[2, 2]) > 1e-9 else 1e-9
-        zeta = np.interp(s_col, self._offsets, z_nodes)
+        offsets = self._offsets[:z_nodes.size]
+        zeta = np.interp(s_col, offsets, z_nodes)
         for _ in range(self.n_iter):
             zc = np.minimum(np.maximum(-(h0 + zeta) / r22, self._z_lo), self._z_hi)
-            zeta = np.interp(s_col + bz * zc, self._offsets, z_nodes)
+            zeta = np.interp(s_col + bz * zc, offsets, z_nodes)
         return zeta
 
     # ---- volume and centre -----------------------------------------------------------------

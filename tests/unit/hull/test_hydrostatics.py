@@ -97,12 +97,13 @@ def test_fast_equals_direct_in_calm_water():
         assert_allclose(rf, rd, atol=1e-10)
 
 
-@pytest.mark.parametrize("case", [(0.0, 0.0, 0.0, 0.0), (0.2, 0.03, 0.4, 13.0), (0.5, 0.05, 0.0, 37.0),
-                                  (-0.3, -0.04, 2.5, 71.0)])
+@pytest.mark.parametrize("case", [(0.0, 0.0, 0.0, 0.0, 0.0), (0.2, 0.03, 0.4, 13.0, 0.0),
+                                  (0.5, 0.05, 0.0, 37.0, 0.0), (-0.3, -0.04, 2.5, 71.0, 0.0),
+                                  (0.25, 0.02, 0.1, 5.0, 1.6)])
 def test_fast_vs_direct_in_waves(case):
     """Paper sea (Hs 5 m): column/grid shortcut vs 32000 x 650 sum: V within 5e-4, r_B within 1 cm."""
-    phi, th, psi, t = case
-    sea = SeaState(SeaStateParams())
+    phi, th, psi, t, beta = case
+    sea = SeaState(SeaStateParams(beta_wave=beta))
     mesh = BlockMesh()
     R = rotation_zyx(phi, th, psi)
     pos = np.array([30.0, -7.0, 0.1])
