@@ -63,3 +63,12 @@ def test_fmu_reproduces_in_process_model_bit_for_bit(fmu_path, mode):
         x = model.step(k * H, H, x, tau)
         want.append(x[:12].copy())
     assert np.array_equal(got, np.array(want))
+
+
+@pytest.mark.slow
+def test_fmu_real_time_factor_at_least_50(fmu_path):
+    """Performance target (issue 4): 100 s of 6-DOF in the paper's sea in < 2 s wall time.
+
+    Wall-clock: fails on a heavily shared machine; docs/hull.md section 8 has the numbers."""
+    from fmus.hull.bench import fmu_rtf
+    assert fmu_rtf(100.0) >= 50.0
