@@ -15,6 +15,8 @@ controller's f_L_cmd is the y-force it wants), f_D >= 0 is the magnitude of the 
 
 Section data (AR = 6, NACA 00xx; the paper's Abbott & von Doenhoff figure is not available, so
 these are our choices, docs/propulsion.md):
+* area A_rud = 3.39 m^2, calibrated against the paper's tactical diameter (340.6 m at 25 deg);
+  span sqrt(AR A) = 4.51 m fits under the 4.8 m draft;
 * lift slope, Whicker & Fehlner (1958): dC_L/dalpha = 1.8 pi AR / (1.8 + sqrt(AR^2 + 4))
   = 4.176 /rad at AR 6;
 * induced + profile drag: C_D = C_D0 + C_L^2 / (pi e AR), C_D0 = 0.0075 and e = 1/1.1
@@ -41,11 +43,14 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from fmus.common.params import require_positive, require_range, require_nonnegative
-from fmus.common.vessel import RHO_WATER, X_RUDDER, Z_RUDDER, DRAFT
+from fmus.common.vessel import RHO_WATER, X_RUDDER, Z_RUDDER
 
 F_TOL = 1e-3                              #: lift shortfall below this [N] is not flagged as stall
 AR_RUDDER = 6.0                           #: aspect ratio [-] (paper)
-A_RUDDER = DRAFT ** 2 / AR_RUDDER         #: 3.84 m^2: span = draft 4.8 m, chord 0.8 m
+#: rudder area [m^2], calibrated: the paper's turning circle (25 deg, 5e7 N) gives a tactical
+#: diameter of 340.6 m (D_T' = 2.43); with the default hull/environment our run gives 340.9 m at
+#: 3.39 m^2 (295.8 m at the draft-limited 3.84 m^2). AR 6: span 4.51 m (< draft), chord 0.75 m.
+A_RUDDER = 3.39
 
 
 @dataclass(frozen=True)
@@ -138,9 +143,12 @@ class Rudder:
         sat = abs(f_L_cmd) > f_cap
         f_L = math.copysign(f_cap, f_L_cmd) if sat else f_L_cmd
         sat = sat and abs(f_L_cmd) - f_cap > F_TOL   # do not flag round-off-sized commands
-        C_L = -f_L / qA if qA > 0.0 else 0.0
-        alpha = C_L / self.slope
-        delta = alpha - math.atan2(v_r, V_rud)
+        if qA > 0.0:
+            C_L = -f_L / qA
+            alpha = C_L / self.slope
+            delta = alpha - math.atan2(v_r, V_rud)
+        else:                     # no inflow: no force, the equivalent angle is undefined -> 0
+            C_L = alpha = delta = 0.0
         return RudderState(f_L, qA * self.drag_coefficient(C_L), delta, alpha, V_rud, sat)
 
     def open_loop(self, delta_cmd: float, V_rud: float, v_r: float) -> RudderState:

@@ -18,7 +18,7 @@ def qA(V):
 
 
 def test_default_geometry_and_slope():
-    assert_allclose(P.A_rud, 4.8 ** 2 / 6, rtol=1e-15)        # span = draft, AR 6
+    assert math.sqrt(P.AR * P.A_rud) < 4.8                    # AR-6 span fits under the draft
     assert_allclose(whicker_fehlner_slope(6.0), 4.176, atol=5e-4)  # physics-data.md 4
     assert_allclose(math.degrees(RUD.alpha_stall), 17.15, atol=0.01)
 
