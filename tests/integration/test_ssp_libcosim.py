@@ -101,21 +101,25 @@ def _ship_check(scenario: str, tmp_path, init_aware: bool, stop: float = 5.0):
     return crosscheck(wiring, tmp_path / "cc", stop_time=stop, variables=SHIP_VARS)
 
 
-def test_track_3dof_agrees_with_libcosim(tmp_path):
-    check = _ship_check("track_3dof.json", tmp_path, init_aware=True)
-    assert len(check.times) == 100
+def _assert_ship_agrees(check, n_steps):
+    assert len(check.times) == n_steps
     for v in SHIP_VARS:
         scale = np.max(np.abs(check.ours[v]))
         assert scale > 0, v
         np.testing.assert_allclose(check.libcosim[v], check.ours[v], rtol=0, atol=1e-9 * scale, err_msg=v)
 
 
+@pytest.mark.parametrize("scenario", ["track_3dof.json", "track.json"])
+def test_short_track_agrees_with_libcosim(tmp_path, scenario):
+    # CI version: the first 5 s (100 steps), which include the initial convergence of the SMC
+    _assert_ship_agrees(_ship_check(scenario, tmp_path, init_aware=True, stop=5.0), 100)
+
+
 @pytest.mark.slow
-def test_track_6dof_agrees_with_libcosim(tmp_path):
-    check = _ship_check("track.json", tmp_path, init_aware=True, stop=10.0)
-    for v in SHIP_VARS:
-        scale = np.max(np.abs(check.ours[v]))
-        np.testing.assert_allclose(check.libcosim[v], check.ours[v], rtol=0, atol=1e-9 * scale, err_msg=v)
+@pytest.mark.parametrize("scenario", ["track_3dof.json", "track.json"])
+def test_full_track_agrees_with_libcosim(tmp_path, scenario):
+    # the whole 100 s scenario (measured: 10-20 s each; x, y within 2e-13, psi within 2e-11 of max |psi|)
+    _assert_ship_agrees(_ship_check(scenario, tmp_path, init_aware=True, stop=100.0), 2000)
 
 
 @pytest.mark.xfail(strict=True, reason="ShipSlave FMUs return start values in initialization mode: "
