@@ -84,3 +84,42 @@ def test_free_decay_period_and_decay(which, dof, init):
     assert abs(period / (2 * math.pi / w_n) - 1.0) < 0.05
     peaks = [np.abs(y[a:b]).max() for a, b in zip(up[:-1], up[1:])]
     assert np.all(np.diff(peaks) < 0) and peaks[0] < abs(init)        # amplitude decays
+
+
+def test_heave_decay_with_synthetic_memory():
+    """Memory coupling and its sign, with a kernel K33(s) = p s/(s^2 + 2 z w s + w^2).
+
+    Closed form: with dnu = nu sT/(1 + sT) (moving average, T = T_f) the heave characteristic
+    equation is (M s^2 + c s + C)(s^2 + 2 z w s + w^2)(1 + sT) + p s^2 sT = 0, M = m + A_inf33;
+    the oscillatory root with the smallest decay rate gives the period.
+    """
+    from collections import namedtuple
+    from fmus.hull.radiation import HydroCoefficients
+    RM = namedtuple("RM", "k l A B C")
+    p, w0, z0 = 1e7, 1.0, 0.5
+    mem = RM(2, 2, np.array([[0.0, 1.0], [-w0**2, -2 * z0 * w0]]), np.array([0.0, 1.0]), np.array([0.0, p]))
+    A_inf = np.diag([0.0, 0.0, 1.96 * 9.84e6, 0.0, 0.0, 0.0])
+    res = {}
+    for name, models in (("memory", (mem,)), ("none", ())):
+        params = HullParams(damping=(0.05,) * 6)
+        model = HullModel(params, SeaStateParams(Hs=0.0), HydroCoefficients(A_inf, models, name))
+        x = model.initial(np.r_[0, 0, 0.5, 0, 0, 0, np.zeros(6)])
+        y = [x[2]]
+        for k in range(1200):
+            x = model.step(k * 0.05, 0.05, x, np.zeros(6))
+            y.append(x[2])
+        y = np.array(y)
+        s = np.sign(y)
+        up = np.flatnonzero((s[:-1] < 0) & (s[1:] >= 0))
+        cross = [(k + y[k] / (y[k] - y[k + 1])) * 0.05 for k in up]
+        # skip the first period: the second, heavily damped root (decay 0.4 1/s) has died out
+        res[name] = (np.diff(cross[1:5]).mean(), np.abs(y[up[0]:up[1]]).max())
+    M, c, C, T = 9.84e6 + A_inf[2, 2], 0.05 * 9.84e6, RHO * G * L * B, params.T_f
+    poly = np.polyadd(np.polymul(np.polymul([M, c, C], [1, 2 * z0 * w0, w0**2]), [T, 1]), [p * T, 0, 0, 0])
+    roots = [r for r in np.roots(poly) if r.imag > 1e-6]
+    slow = max(roots, key=lambda r: r.real)
+    period = 2 * math.pi / slow.imag
+    # crossings of a signal sampled at 0.05 s, interpolated linearly: 0.5 % covers them
+    assert abs(res["memory"][0] / period - 1) < 0.005
+    assert abs(res["none"][0] / period - 1) > 0.1              # the memory changes the period
+    assert res["memory"][1] < res["none"][1]                   # and damps (passive: right sign)
