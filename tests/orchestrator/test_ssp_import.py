@@ -197,14 +197,6 @@ def test_nested_system_is_refused(unpacked):
     _assert_bad(unpacked, "System elements are not supported", "flat system")
 
 
-def _orchestrator_dispatches_ssp() -> bool:
-    import inspect
-    from orchestrator import wiring
-    return "ssp" in inspect.getsource(wiring.load_wiring)
-
-
-@pytest.mark.skipif(not _orchestrator_dispatches_ssp(),
-                    reason="orchestrator.wiring.load_wiring does not dispatch .ssp/.ssd to ssp_import.load_ssp yet")
 def test_cli_run_of_an_ssp(archive, tmp_path):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     r = subprocess.run([sys.executable, "-m", "orchestrator", "run", str(archive), "--out",
