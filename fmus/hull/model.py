@@ -79,6 +79,8 @@ class HullModel:
         self.hydrostatics = ColumnHydrostatics(BlockMesh(params.mesh), self.sea, params.grid_dx)
         self.weight = (params.m, params.r_G, vessel.RHO_WATER, vessel.G)
         self.n_state = 18 + self.radiation.n
+        #: fastest radiation pole |lambda| [1/s]: sub-steps are raised so that dt |lambda| <= 0.5
+        self.fastest_pole = float(np.abs(np.linalg.eigvals(self.radiation.A)).max()) if self.radiation.n else 0.0
         self._res_key = None
         self._res_val = np.zeros(6)
 
@@ -130,9 +132,14 @@ class HullModel:
             dx[[2, 3, 4]] = 0.0
         return dx
 
+    def stable_sub_steps(self, h: float) -> int:
+        """Sub-steps the radiation poles need at communication step ``h`` (1 if none)."""
+        return _stable_sub_steps(h, self.fastest_pole)
+
     def step(self, t: float, h: float, x: np.ndarray, tau_ext, n_sub: int | None = None):
         """State at ``t + h`` from ``x`` at ``t`` with ``tau_ext`` held; n_sub equal sub-steps."""
         n = self.params.n_sub if n_sub is None else int(n_sub)
+        n = max(n, self.stable_sub_steps(h))
         stepper = METHODS[self.params.method]
         tau = np.asarray(tau_ext, float)
         dt = h / n
@@ -141,6 +148,12 @@ class HullModel:
             x = stepper(f, t + k * dt, x, dt)
         check_state(x)
         return x
+
+
+def _stable_sub_steps(h: float, fastest_pole: float) -> int:
+    """Fewest sub-steps keeping dt |lambda| <= 0.5 for the fastest memory pole (inside the
+    stability regions of heun and rk4 also for lightly damped complex poles)."""
+    return max(1, math.ceil(h * fastest_pole / 0.5 - 1e-12))
 
 
 def check_state(x: np.ndarray) -> None:

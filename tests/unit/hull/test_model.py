@@ -104,3 +104,14 @@ def test_divergence_is_reported():
     x = model.initial(np.zeros(12))
     with pytest.raises(DivergenceError, match="phi"):
         run(model, x, np.array([0, 0, 0, 1e12, 0, 0]), 10.0)
+
+
+def test_fast_memory_pole_raises_sub_steps():
+    """A memory pole at -60 1/s would make heun unstable at 0.05 s (h lambda = -3): sub-stepped."""
+    fast = RM(2, 2, np.array([[-60.0]]), np.array([1.0]), np.array([1e7]))
+    model = HullModel(HullParams(), CALM, HydroCoefficients(np.zeros((6, 6)), (fast,), "synthetic"))
+    assert model.stable_sub_steps(0.05) == 6
+    eta_nu = np.zeros(12)
+    eta_nu[8] = 0.5
+    x = run(model, model.initial(eta_nu), np.zeros(6), 20.0)
+    assert abs(x[2]) < 0.05 and np.all(np.isfinite(x))
