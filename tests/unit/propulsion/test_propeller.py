@@ -171,3 +171,28 @@ def test_bench_reports_positive_timings():
     from fmus.propulsion.bench import run_benchmarks
     rows = run_benchmarks(n=50)
     assert len(rows) == 6 and all(v > 0 and u.startswith("us") for _, v, u in rows)
+
+
+def test_torque_limit_grid_scan_path():
+    """Tiny T_max: T_max/(K D V^2) is below |h| on the middle band, so the scan path is used."""
+    prop = Propeller(PropellerParams(T_max=2e3))
+    u = 5.0
+    V = prop.advance_speed(u)
+    assert prop.p.T_max / (prop.KD * V * V) < prop._tables[1.0].h_mid_max
+    s = prop.deliver(3e7, u)
+    assert s.sat_torque
+    assert_allclose(s.T_pr, 2e3, rtol=1e-9)
+    assert_allclose(hand_thrust_torque(s.n_pr, u)[0], s.F_deliv, rtol=1e-12)
+    # first crossing from the clipped speed towards 0: T > T_max all the way in between
+    between = np.linspace(s.n_pr, prop.p.n_max, 2001)[1:]
+    q = np.array([prop.thrust_torque(n, u)[1] for n in between])
+    assert np.all(q > 2e3 * (1 - 1e-9))
+
+
+def test_torque_limit_locked_shaft():
+    """Going astern at 4 m/s even a locked shaft needs 1.4e4 N m > T_max: held at n_pr = 0."""
+    prop = Propeller(PropellerParams(T_max=2e3))
+    s = prop.deliver(3e7, -4.0)
+    assert s.sat_torque and s.n_pr == 0.0
+    assert_allclose(s.T_pr, hand_thrust_torque(0.0, -4.0)[1], rtol=1e-12)
+    assert s.T_pr > 2e3
