@@ -42,7 +42,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from fmus.common.params import require_positive, require_range, require_nonnegative
+from fmus.common.params import require_positive, require_range
 from fmus.common.vessel import RHO_WATER, X_RUDDER, Z_RUDDER
 
 F_TOL = 1e-3                              #: lift shortfall below this [N] is not flagged as stall
