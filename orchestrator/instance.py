@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import ctypes
+import functools
 import re
 from typing import Deque, Dict, List, Optional, Sequence, Tuple
 
@@ -85,6 +86,11 @@ class Transfer:
         self.contiguous = self.n > 0 and np.array_equal(self.slots, np.arange(self.slots[0], self.slots[0] + self.n))
 
 
+    def bind(self, component) -> None:
+        """Pre-bind the FMI call to the instance and buffers: ``call()`` returns the status."""
+        self.call = functools.partial(self.func, component, self.vr, self.n, self.ptr)
+
+
 class Instance:
     """An FMU instance: lifecycle calls with captured log messages, and batched transfers."""
 
@@ -105,6 +111,8 @@ class Instance:
         _SINKS[self.name.encode("utf-8")] = self.messages
         self.fmu.instantiate(callbacks=_callbacks(), loggingOn=True)
         self.instantiated = True
+        for tr in self.gets + self.sets:
+            tr.bind(self.fmu.component)
 
     def last_error(self) -> str:
         """The FMU's most relevant logged message: the last error/discard/warning, preferring
@@ -163,7 +171,6 @@ class Instance:
     def push(self, buf: np.ndarray) -> int:
         """Set all connected inputs from ``buf``; returns the worst FMI status."""
         worst = 0
-        comp = self.fmu.component
         for tr in self.sets:
             vals = tr.values
             if tr.vtype == "Real":
@@ -178,7 +185,7 @@ class Instance:
             else:
                 v = buf[tr.slots] * tr.factor + tr.offset
                 vals[:] = np.rint(v) if tr.vtype == "Integer" else (v != 0)
-            st = tr.func(comp, tr.vr, tr.n, tr.ptr)
+            st = tr.call()
             if st > worst:
                 worst = st
         return worst
@@ -186,9 +193,8 @@ class Instance:
     def pull(self, buf: np.ndarray) -> int:
         """Get all read variables into ``buf``; returns the worst FMI status."""
         worst = 0
-        comp = self.fmu.component
         for tr in self.gets:
-            st = tr.func(comp, tr.vr, tr.n, tr.ptr)
+            st = tr.call()
             if st > worst:
                 worst = st
             if not tr.direct:
