@@ -72,3 +72,30 @@ def test_fmu_real_time_factor_at_least_50(fmu_path):
     Wall-clock: fails on a heavily shared machine; docs/hull.md section 8 has the numbers."""
     from fmus.hull.bench import fmu_rtf
     assert fmu_rtf(100.0) >= 50.0
+
+
+@pytest.mark.parametrize("field,value", [("m", -1.0), ("draft", -4.8), ("block_dz", 0.0), ("mode", "5dof")])
+def test_bad_parameter_fails_initialization_naming_it(fmu_path, field, value):
+    from fmpy import simulate_fmu
+    from fmpy.fmi1 import FMICallException
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append(message.decode() if isinstance(message, bytes) else str(message))
+    with pytest.raises(FMICallException, match="ExitInitializationMode"):
+        simulate_fmu(fmu_path, stop_time=1.0, output_interval=0.5, start_values={field: value},
+                     logger=logger, debug_logging=True)
+    assert any(f"(Hull) initialization: {field} = " in m and "out of range" in m for m in messages)
+
+
+def test_sub_step_larger_than_step_fails_first_step(fmu_path):
+    """doStep returns fmi2Discard: fmpy's simulate_fmu stops there, at t = 0."""
+    from fmpy import simulate_fmu
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append(message.decode() if isinstance(message, bytes) else str(message))
+    res = simulate_fmu(fmu_path, stop_time=1.0, output_interval=0.05, start_values={"dt_sub": 0.1},
+                       logger=logger, debug_logging=True)
+    assert res["time"].max() == 0.0
+    assert any("t=0: dt_sub = 0.1 is out of range" in m for m in messages)
