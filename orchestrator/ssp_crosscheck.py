@@ -85,6 +85,13 @@ def compare(ours: Dict[str, np.ndarray], theirs: Dict[str, np.ndarray],
     return CrossCheck(t_ours[1:n + 1], a, b, {v: diff[v] / scale[v] for v in variables}, diff, 0.0, 0.0)
 
 
+def _recording(system, variables: Sequence[str]):
+    """``system`` recording exactly ``variables`` (outputs or inputs, checked)."""
+    from dataclasses import replace
+    from .wiring_checks import record
+    return replace(system, record=tuple(record(list(variables), system.components, "--var")))
+
+
 def crosscheck(system_path, out_dir, stop_time: Optional[float] = None,
                variables: Sequence[str] = DEFAULT_VARS) -> CrossCheck:
     """Export (if a wiring file), run both engines, compare (see the module docstring)."""
@@ -95,7 +102,7 @@ def crosscheck(system_path, out_dir, stop_time: Optional[float] = None,
     out.mkdir(parents=True, exist_ok=True)
     src = Path(system_path)
     ssp = src if is_ssp(src) else export_ssp(src, out / f"{src.stem}.ssp")
-    system = load_ssp(ssp)
+    system = _recording(load_ssp(ssp), variables)
     stop = system.experiment.stop if stop_time is None else float(stop_time)
     h = system.experiment.step
     lc_wall = run_libcosim_subprocess(ssp, out / "libcosim.csv", stop, variables)
