@@ -12,10 +12,10 @@ class Progress:
         if enabled:
             from tqdm import tqdm
             self.bar = tqdm(total=round(t_stop - t_start, 9), unit="s", desc="sim time",
-                            bar_format="{desc} {n:.2f}/{total:.2f} s |{bar}| {elapsed} {postfix}")
+                            bar_format="{desc} {n:.2f}/{total:.2f} s |{bar}| {elapsed}{postfix}")
 
-    def update(self, t: float, wall: float) -> None:
-        if self.bar is None or wall < self._next:
+    def update(self, t: float, wall: float, force: bool = False) -> None:
+        if self.bar is None or (wall < self._next and not force):
             return
         self._next = wall + 0.2
         self.bar.n = round(t - self.t_start, 9)

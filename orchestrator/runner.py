@@ -95,6 +95,7 @@ def _loop(master: Master, rec: CsvRecorder, bar: Progress, stop: "_StopFlag", de
         if (k + 1) % decimate == 0:
             rec.add(t, buf[idx])
         bar.update(t, time.perf_counter() - wall0)
+    bar.update(pos["t"], time.perf_counter() - wall0, force=True)
 
 
 def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, quiet: bool) -> RunResult:
