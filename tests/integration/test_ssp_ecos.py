@@ -13,7 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("ecospy", reason="ecospy is not installed (pip install ecospy==0.7.2; apt-get install libtbb12)")
+try:
+    import ecospy  # noqa: F401  (loads the Ecos C library, which needs libtbb12)
+except Exception as exc:  # noqa: BLE001 - ImportError, or OSError from the C library
+    pytest.skip(f"ecospy not usable ({type(exc).__name__}: {exc}); pip install ecospy==0.7.2 and "
+                "apt-get install libtbb12", allow_module_level=True)
 
 from orchestrator.runner import run  # noqa: E402
 from orchestrator.ssp_crosscheck import read_csv  # noqa: E402
