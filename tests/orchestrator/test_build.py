@@ -88,3 +88,21 @@ def test_dimensionless(description):
 
 def test_unknown_unit_symbol_has_no_base_unit():
     assert base_unit("furlong/fortnight") is None
+
+
+def test_build_command_builds_every_script_and_force_rebuilds(tmp_path, monkeypatch, capsys):
+    from orchestrator.cli import main
+    pkg = tmp_path / "src"
+    for name in ("mass_a", "mass_b"):
+        (pkg / name).mkdir(parents=True)
+        shutil.copy(FIXTURES / f"{name}_fmu.py", pkg / name / f"{name}_fmu.py")
+    (pkg / "common").mkdir()                       # no <name>_fmu.py: not an FMU
+    monkeypatch.setattr(build, "FMUS_DIR", pkg)
+    monkeypatch.setattr(build, "BUILD_DIR", tmp_path / "out")
+    assert main(["build"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == [f"mass_a: {tmp_path / 'out' / 'mass_a.fmu'}", f"mass_b: {tmp_path / 'out' / 'mass_b.fmu'}"]
+    guid = read_model(tmp_path / "out" / "mass_a.fmu").guid
+    assert main(["build", "mass_a"]) == 0 and read_model(tmp_path / "out" / "mass_a.fmu").guid == guid
+    assert main(["build", "--force", "mass_a"]) == 0
+    assert read_model(tmp_path / "out" / "mass_a.fmu").guid != guid
