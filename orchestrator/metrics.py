@@ -11,7 +11,10 @@ is put over, with the approach heading ``psi_0`` and position ``p_0`` at that mo
   over (the "kick" of the stern swinging out, which moves the origin outwards); this is our reading
   of the paper's L_D in Figure 7, which the paper does not define;
 * steady turning diameter: twice the radius of the least-squares circle through the track after
-  the heading has changed by 270 deg (when that much of the turn is recorded).
+  the heading has changed by 270 deg (when that much of the turn is recorded);
+* centre drift per turn: the distance between the centres of the least-squares circles of the first
+  and the second full revolution (wind, current and wave drift move the circle; an alternative
+  reading of the paper's L_D), when two revolutions are recorded.
 
 Tracking (paper Figures 8-15): errors after convergence (RMS and max per axis), the time to
 converge (the first time after which |e_y| and |e_psi| stay inside the boundary layers and |e_x| inside
@@ -67,12 +70,22 @@ def turning_circle_metrics(t, x, y, psi, t_turn: float, delta: float, lpp: float
     end = t180 if t180 is not None else t[-1]
     early = t <= end
     out["lateral_drift"] = float(max(0.0, -lateral[early].min()))
+    out["centre_drift_per_turn"] = _centre_drift(x, y, turned)
     out["steady_diameter"] = None
     if t270 is not None:
         late = t >= t270
         if late.sum() >= 5:
             out["steady_diameter"] = 2.0 * fit_circle(x[late], y[late])[2]
     return out
+
+
+def _centre_drift(x, y, turned) -> Optional[float]:
+    first = (turned >= 0) & (turned < 2 * np.pi)
+    second = (turned >= 2 * np.pi) & (turned < 4 * np.pi)
+    if turned[-1] < 4 * np.pi or first.sum() < 5 or second.sum() < 5:
+        return None
+    c1, c2 = fit_circle(x[first], y[first]), fit_circle(x[second], y[second])
+    return float(np.hypot(c2[0] - c1[0], c2[1] - c1[1]))
 
 
 def fit_circle(x, y):

@@ -56,6 +56,11 @@ ROWS: List[Row] = [
         "within a factor 2 of 4.5 m", lambda v: 2.25 <= v <= 9.0,
         "the paper does not define L_D; we measure the outward kick of o after the rudder is put over, which "
         "depends on the rudder force and its lever arm (our choices)."),
+    Row("turning_circle", "circle centre drift per turn [m] (other reading of L_D)", "4.5",
+        _m("turning_circle", "centre_drift_per_turn"), "{:.2f}", "within a factor 2 of 4.5 m",
+        lambda v: 2.25 <= v <= 9.0,
+        "wind (30 m/s) and current (1 m/s) push the whole circle downstream; our current and wind loads "
+        "use public substitutes for the OCIMF/Isherwood data of the paper (docs/environment.md)."),
     Row("track_3dof", "convergence time [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
         "<= 3 s", lambda v: v <= 3.0, "lambda_i and eta_i are not given in the paper; ours are in docs/controller.md."),
     Row("track_3dof", "max |e_psi| after convergence [rad]", "< 0.01 (boundary layer)", _m("track_3dof", "max_e_psi"),

@@ -43,6 +43,18 @@ def test_lateral_drift_is_the_outward_kick():
     assert_allclose(m["lateral_drift"], 4.5 - R * (1 - np.cos(4.0 / R)), atol=0.01)
 
 
+def test_centre_drift_of_a_drifting_circle():
+    R, U, drift = 170.0, 4.0, 0.05          # the circle's centre moves 0.05 m/s along X
+    t = np.arange(0.0, 2.05 * 2 * np.pi * R / U, 0.05)
+    ang = U * t / R
+    x = R * np.sin(ang) + drift * t
+    y = R * (1 - np.cos(ang))
+    m = turning_circle_metrics(t, x, y, ang, 0.0, np.radians(25.0))
+    # one revolution takes 2 pi R / U = 267 s -> the centre moves 13.35 m; the drift distorts both
+    # fitted circles alike, so their centres differ by the drift to well within 0.1 % (13 mm)
+    assert_allclose(m["centre_drift_per_turn"], drift * 2 * np.pi * R / U, rtol=1e-3)
+
+
 def test_turn_to_port_on_a_rotated_approach_heading():
     R = 120.0
     t, x, y, psi, t_turn = _circle_track(R=R, psi0=np.radians(60.0), side=-1.0)
