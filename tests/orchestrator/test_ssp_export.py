@@ -157,3 +157,13 @@ def test_osp_option_adds_the_osp_files(wiring, tmp_path):
     sims = [(s.get("name"), s.get("source")) for s in structure.iter(f"{ss}Simulator")]
     assert sims == [("a", "resources/mass_a.fmu"), ("b", "resources/mass_b.fmu")]
     assert structure.find(f"{ss}BaseStepSize").text == "0.01"
+
+
+def test_system_name_becomes_an_ssp_identifier(wiring, tmp_path):
+    doc = json.loads(wiring.read_text())
+    doc["name"] = "two-mass.v2"
+    path = wiring.parent / "named.json"
+    path.write_text(json.dumps(doc))
+    root = ssd_of(export_ssp(path, tmp_path / "named.ssp"))
+    assert root.get("name") == "two_mass_v2"
+    assert root.find("ssd:System", P).get("name") == "two_mass_v2"

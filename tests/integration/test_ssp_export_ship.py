@@ -1,0 +1,65 @@
+"""Export of the shipped wiring files (ssp/*.json) with the real FMUs: valid SSP 1.0, same system back."""
+import json
+import math
+import zipfile
+from pathlib import Path
+
+import pytest
+from lxml import etree
+
+from orchestrator.ssp_export import export_ssp
+from orchestrator.ssp_import import load_ssp
+from orchestrator.ssp_xml import NS
+from orchestrator.wiring import load_wiring
+
+REPO = Path(__file__).resolve().parents[2]
+SCHEMA = Path(__import__("fmpy").__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
+SCENARIOS = sorted(p.name for p in (REPO / "ssp").glob("*.json")
+                   if p.name != "wiring.schema.json" and "components" in json.loads(p.read_text()))
+SEA_STATE = ("Hs", "w0", "wave_seed", "n_waves", "dw", "beta_wave")
+
+
+@pytest.fixture(scope="module", params=SCENARIOS)
+def exported(request, tmp_path_factory):
+    missing = [n for n in ("hull", "environment", "propulsion", "controller")
+               if not (REPO / "fmus" / n / f"{n}_fmu.py").is_file()]
+    if missing:
+        pytest.skip(f"FMU scripts not written yet: {', '.join(missing)}")
+    wiring = REPO / "ssp" / request.param
+    out = tmp_path_factory.mktemp("ship_export") / f"{wiring.stem}.ssp"
+    return wiring, export_ssp(wiring, out)
+
+
+def test_ssd_is_valid_ssp_1_0(exported):
+    _, archive = exported
+    with zipfile.ZipFile(archive) as z:
+        doc = etree.fromstring(z.read("SystemStructure.ssd"))
+        names = set(z.namelist())
+    schema = etree.XMLSchema(file=str(SCHEMA))
+    assert schema.validate(doc), schema.error_log
+    sources = {c.get("source") for c in doc.iterfind(".//{%s}Component" % NS["ssd"])}
+    assert sources <= names and all(s.startswith("resources/") for s in sources)
+
+
+def test_round_trip_gives_the_wiring_files_system(exported):
+    wiring, archive = exported
+    a, b = load_wiring(wiring), load_ssp(archive)
+    assert b.experiment == a.experiment
+    assert b.connections == a.connections
+    for name, comp in a.components.items():
+        assert b.components[name].parameters == comp.parameters, name
+        assert b.components[name].model.guid == comp.model.guid, name
+
+
+def test_hull_and_environment_get_the_same_sea_state_in_radians(exported):
+    wiring, archive = exported
+    doc = json.loads(wiring.read_text())
+    system = load_ssp(archive)
+    if not {"hull", "environment"} <= set(system.components):
+        pytest.skip("no hull/environment pair in this system")
+    hull, env = system.components["hull"].parameters, system.components["environment"].parameters
+    shared = [k for k in SEA_STATE if k in hull]
+    assert shared and {k: env[k] for k in shared} == {k: hull[k] for k in shared}
+    deg = {k[:-4]: v for s in doc.get("parameter_sets", {}).values() for k, v in s.items() if k.endswith("_deg")}
+    for key, degrees in deg.items():
+        assert hull[key] == math.radians(degrees)
