@@ -5,7 +5,7 @@ ring and stepped by :class:`~orchestrator.master.Master` (Gauss-Seidel and Jacob
 instances are then stepped by a hand loop making exactly the same FMI calls per step (per FMU: one
 fmi2SetReal, one fmi2DoStep, one fmi2GetReal, raw ctypes with prebuilt arrays) and by a loop using
 fmpy's convenience methods (``setReal``/``doStep``/``getReal``). Results: microseconds per step
-(best of several repeats, since other processes share the cores). The master's overhead is its time minus the bare-calls time.
+(best of several interleaved repeats, since other processes share the cores). The master's overhead is its time minus the bare-calls time.
 
 Other components register benchmarks with :func:`register` or by shipping ``fmus/<name>/bench.py``
 with ``run_benchmarks() -> list[(label, value, unit)]``; all are run and printed in one table.
@@ -13,7 +13,6 @@ with ``run_benchmarks() -> list[(label, value, unit)]``; all are run and printed
 from __future__ import annotations
 
 import importlib
-import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -37,76 +36,83 @@ def _system(fmu: Path, algorithm: str, n: int, h: float):
     return system_from_dict(doc, fmu.parent, "bench")
 
 
-def _per_step(fn, n: int, repeats: int) -> float:
-    times = []
+def _interleaved(loops, n: int, repeats: int) -> List[float]:
+    """Best time per step [us] of each loop, the loops' repeats interleaved so that they all
+    see the same machine load (other processes share the 2 cores)."""
+    best = [float("inf")] * len(loops)
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn(n)
-        times.append((time.perf_counter() - t0) / n * 1e6)
-    return min(times)  # the least disturbed repeat: other processes share the 2 cores
+        for i, loop in enumerate(loops):
+            t0 = time.perf_counter()
+            loop(n)
+            best[i] = min(best[i], (time.perf_counter() - t0) / n * 1e6)
+    return best
 
 
-def _bare_loop(master, k0: int):
+def _master_loop(master, clock):
+    def loop(n):
+        k = clock["k"]
+        for j in range(k, k + n):
+            master.step(j)
+        clock["k"] = k + n
+    return loop
+
+
+def _bare_loop(master, clock):
     """The master's FMI calls for one step, raw: SetReal, DoStep, GetReal per FMU."""
     calls = []
     for inst in master.ordered:
         s, g = inst.sets[0], inst.gets[0]
         calls.append((s.func, g.func, inst.fmu._functions["fmi2DoStep"], inst.fmu.component, s, g))
-    h, state = master.exp.step, {"k": k0}
+    h = master.exp.step
 
     def loop(n):
-        k = state["k"]
+        k = clock["k"]
         for j in range(k, k + n):
             t = j * h
             for set_f, get_f, do_f, comp, s, g in calls:
                 set_f(comp, s.vr, 1, s.ptr)
                 do_f(comp, t, h, 1)
                 get_f(comp, g.vr, 1, g.ptr)
-        state["k"] = k + n
-    return loop, state
+        clock["k"] = k + n
+    return loop
 
 
-def _fmpy_loop(master, state):
+def _fmpy_loop(master, clock):
     fmus = [(i.fmu, i.sets[0].vr[0], i.gets[0].vr[0]) for i in master.ordered]
     h = master.exp.step
 
     def loop(n):
-        k = state["k"]
+        k = clock["k"]
         y = [0.0]
         for j in range(k, k + n):
             for fmu, vin, vout in fmus:
                 fmu.setReal([vin], y)
                 fmu.doStep(j * h, h)
                 y = fmu.getReal([vout])
-        state["k"] = k + n
+        clock["k"] = k + n
     return loop
 
 
 def master_benchmarks(n: int = 20000, repeats: int = 5) -> List[Row]:
+    """Master (GS, Jacobi), bare raw calls and fmpy convenience loop on the same two FMUs."""
     from .build import REPO, build_script
     from .master import Master
-    rows: List[Row] = []
     with tempfile.TemporaryDirectory(prefix="orch_bench_") as tmp:
         fmu = build_script(REPO / "tests" / "fixtures" / "trivial_fmu.py", Path(tmp))
-        for algorithm in ("gauss-seidel", "jacobi"):
-            system = _system(fmu, algorithm, (2 * repeats + 1) * n + 10, 1e-3)
-            with Master(system) as m:
-                m.initialize()
-                state = {"k": 0}
-
-                def master_loop(count):
-                    k = state["k"]
-                    for j in range(k, k + count):
-                        m.step(j)
-                    state["k"] = k + count
-                rows.append((f"master step, 2 trivial FMUs ({algorithm})", _per_step(master_loop, n, repeats), "us/step"))
-                if algorithm == "gauss-seidel":
-                    bare, st = _bare_loop(m, state["k"])
-                    rows.append(("bare FMI calls of one step (2 x set+doStep+get, raw ctypes)",
-                                 _per_step(bare, n, repeats), "us/step"))
-                    rows.append(("hand-written fmpy loop (setReal/doStep/getReal)",
-                                 _per_step(_fmpy_loop(m, st), n, repeats), "us/step"))
-    return rows
+        total = 4 * repeats * n + 10
+        with Master(_system(fmu, "gauss-seidel", total, 1e-3)) as gs, \
+                Master(_system(fmu, "jacobi", total, 1e-3)) as jac:
+            gs.initialize()
+            jac.initialize()
+            c_gs, c_jac = {"k": 0}, {"k": 0}
+            loops = [_master_loop(gs, c_gs), _master_loop(jac, c_jac), _bare_loop(gs, c_gs),
+                     _fmpy_loop(gs, c_gs)]
+            t = _interleaved(loops, n, repeats)
+    return [("master step, 2 trivial FMUs (gauss-seidel)", t[0], "us/step"),
+            ("master step, 2 trivial FMUs (jacobi)", t[1], "us/step"),
+            ("bare FMI calls of one step (2 x set+doStep+get, raw ctypes)", t[2], "us/step"),
+            ("hand-written fmpy loop (setReal/doStep/getReal)", t[3], "us/step"),
+            ("master overhead over the bare calls (gauss-seidel)", t[0] - t[2], "us/step")]
 
 
 def _discovered() -> List[Callable[[], List[Row]]]:
