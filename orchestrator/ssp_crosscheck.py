@@ -16,7 +16,9 @@ our row at ``t0 + k h``.
 
 The error measure of a variable is ``max_k |a_k - b_k| / max_k |b_k|`` (relative to the signal's
 size, so that a variable crossing zero, such as a heading near 0, is not judged by its zeros).
-Exit 0 when every variable is within ``--rtol``, 1 otherwise, 2 on bad input.
+A variable that stays at rounding level (e.g. the sway of the turning circle before the rudder
+step, ~1e-17 m) has no meaningful relative error: ``--atol`` (default 1e-12, SI units) accepts
+absolute differences below it. Exit 0 when every variable passes, 1 otherwise, 2 on bad input.
 """
 from __future__ import annotations
 
@@ -46,8 +48,9 @@ class CrossCheck:
     libcosim_wall_s: float
     ours_wall_s: float
 
-    def ok(self, rtol: float) -> bool:
-        return all(e <= rtol for e in self.error.values())
+    def ok(self, rtol: float, atol: float = 0.0) -> bool:
+        """Every variable within ``rtol`` of its size, or within ``atol`` absolute."""
+        return all(self.error[v] <= rtol or self.max_abs[v] <= atol for v in self.error)
 
 
 def read_csv(path) -> Dict[str, np.ndarray]:
@@ -121,6 +124,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--stop-time", type=float)
     p.add_argument("--var", action="append", help=f"inst.var (default {' '.join(DEFAULT_VARS)})")
     p.add_argument("--rtol", type=float, default=1e-9)
+    p.add_argument("--atol", type=float, default=1e-12, help="absolute floor [SI] (default 1e-12)")
     p.add_argument("--out", help="work folder (default: a temporary folder)")
     args = p.parse_args(argv)
     variables = args.var or list(DEFAULT_VARS)
@@ -134,8 +138,8 @@ def main(argv: Optional[List[str]] = None) -> int:
           f"ours {check.ours_wall_s:.3g} s (wall)")
     for v in variables:
         print(f"  {v:24s} max |diff| = {check.max_abs[v]:.3e}   relative to max |{v}| = {check.error[v]:.3e}")
-    ok = check.ok(args.rtol)
-    print(("OK" if ok else "FAILED") + f": tolerance {args.rtol:g}")
+    ok = check.ok(args.rtol, args.atol)
+    print(("OK" if ok else "FAILED") + f": rtol {args.rtol:g}, atol {args.atol:g}")
     return 0 if ok else 1
 
 

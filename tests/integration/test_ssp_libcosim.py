@@ -18,6 +18,7 @@ FMUs built with orchestrator.ssp_fixtures.INIT_AWARE_PATCH (outputs computed whe
 initialization mode, FMI 2.0 semantics); the xfail(strict) tests record the gap of the plain
 builds and will XPASS - and must be un-marked - once ShipSlave behaves like the patch.
 """
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -113,6 +114,19 @@ def _assert_ship_agrees(check, n_steps):
 def test_short_track_agrees_with_libcosim(tmp_path, scenario):
     # CI version: the first 5 s (100 steps), which include the initial convergence of the SMC
     _assert_ship_agrees(_ship_check(scenario, tmp_path, init_aware=True, stop=5.0), 100)
+
+
+def test_turning_circle_with_an_early_rudder_step_agrees_with_libcosim(tmp_path):
+    # the scenario's rudder step is at 100 s; moved to 1 s so that 10 s cover the start of the turn
+    if _ship_scripts_missing():
+        pytest.skip("FMU scripts not written yet")
+    wiring = init_aware_wiring(REPO / "ssp" / "turning_circle.json", tmp_path / "fmus")
+    doc = json.loads(wiring.read_text())
+    doc["components"]["controller"]["parameters"]["t_turn"] = 1.0
+    wiring.write_text(json.dumps(doc))
+    check = crosscheck(wiring, tmp_path / "cc", stop_time=10.0, variables=SHIP_VARS)
+    assert np.max(np.abs(check.ours["hull.psi"])) > 1e-3  # the ship does turn
+    _assert_ship_agrees(check, 200)
 
 
 @pytest.mark.slow
