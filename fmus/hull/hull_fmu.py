@@ -29,6 +29,37 @@ LOGGED = {"restoring": "restoring (buoyancy + weight) force", "radiation": "radi
           "damping": "linear damping force"}
 
 
+def _parameters():
+    """(name, start, description) of every parameter; starts are the dataclass defaults."""
+    d, s, mp = HullParams(), SeaStateParams(), BlockMeshParams()
+    rows = [("mode", "6dof", "model: '6dof' or '3dof' (surge, sway, yaw) [-]")]
+    rows += [(n + "_init", 0.0, f"initial {doc} [{u}]") for n, doc, u in zip(STATES, STATE_DOC, STATE_UNIT)]
+    rows += [("Hs", s.Hs, "significant wave height [m]"),
+             ("w0", s.w0, "modal wave frequency [rad/s]"),
+             ("wave_seed", s.wave_seed, "seed of the sea-state draw [-]"),
+             ("n_waves", s.n_waves, "number of wave components [-]"),
+             ("dw", s.dw, "wave frequency bin width [rad/s]"),
+             ("beta_wave", s.beta_wave, "direction waves travel towards, from north [rad]"),
+             ("m", d.m, "mass [kg]"),
+             ("x_G", d.x_G, "centre of gravity, body x from o [m]"),
+             ("z_G", Z_G_DEFAULT, "centre of gravity, body z from o (down) [m]"),
+             ("k_xx", d.k_xx, "roll radius of gyration about G [m]"),
+             ("k_yy", d.k_yy, "pitch radius of gyration about G [m]"),
+             ("k_zz", d.k_zz, "yaw radius of gyration about G [m]")]
+    rows += [(n, b, f"linear damping coefficient {n} [1/s]") for n, b in zip(DAMPING_NAMES, d.damping)]
+    rows += [("draft", mp.draft, "design draft, keel to calm waterline at o [m]"),
+             ("block_dx", mp.block_dx, "hydrostatic block length [m]"),
+             ("block_dy", mp.block_dy, "hydrostatic block width [m]"),
+             ("block_dz", mp.block_dz, "hydrostatic block height [m]"),
+             ("grid_dx", d.grid_dx, "node spacing of the wave-elevation grid [m]"),
+             ("T_f", d.T_f, "time constant of the moving average of nu [s]"),
+             ("radiation", "auto", "radiation data: 'auto', 'database' (required) or 'none' [-]"),
+             ("method", d.method, "integrator: 'heun' or 'rk4' [-]"),
+             ("n_sub", d.n_sub, "internal sub-steps per step (if dt_sub = 0) [-]"),
+             ("dt_sub", 0.0, "internal sub-step, 0: use n_sub [s]")]
+    return rows
+
+
 class Hull(ShipSlave):
     """Barge hull: 6-DOF (or 3-DOF) rigid body with nonlinear hydrostatics and radiation memory."""
 
@@ -36,37 +67,8 @@ class Hull(ShipSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        d = HullParams()
-        self.declare("mode", "parameter", "6dof", "model: '6dof' or '3dof' (surge, sway, yaw) [-]")
-        for n, doc, u in zip(STATES, STATE_DOC, STATE_UNIT):
-            self.declare(n + "_init", "parameter", 0.0, f"initial {doc} [{u}]")
-        s = SeaStateParams()
-        self.declare("Hs", "parameter", s.Hs, "significant wave height [m]")
-        self.declare("w0", "parameter", s.w0, "modal wave frequency [rad/s]")
-        self.declare("wave_seed", "parameter", s.wave_seed, "seed of the sea-state draw [-]")
-        self.declare("n_waves", "parameter", s.n_waves, "number of wave components [-]")
-        self.declare("dw", "parameter", s.dw, "wave frequency bin width [rad/s]")
-        self.declare("beta_wave", "parameter", s.beta_wave, "direction waves travel towards, from north [rad]")
-        self.declare("m", "parameter", d.m, "mass [kg]")
-        self.declare("x_G", "parameter", d.x_G, "centre of gravity, body x from o [m]")
-        self.declare("z_G", "parameter", Z_G_DEFAULT, "centre of gravity, body z from o (down) [m]")
-        self.declare("k_xx", "parameter", d.k_xx, "roll radius of gyration about G [m]")
-        self.declare("k_yy", "parameter", d.k_yy, "pitch radius of gyration about G [m]")
-        self.declare("k_zz", "parameter", d.k_zz, "yaw radius of gyration about G [m]")
-        for n, b in zip(DAMPING_NAMES, d.damping):
-            self.declare(n, "parameter", b, f"linear damping coefficient {n} [1/s]")
-        mp = BlockMeshParams()
-        self.declare("draft", "parameter", mp.draft, "design draft, keel to calm waterline at o [m]")
-        self.declare("block_dx", "parameter", mp.block_dx, "hydrostatic block length [m]")
-        self.declare("block_dy", "parameter", mp.block_dy, "hydrostatic block width [m]")
-        self.declare("block_dz", "parameter", mp.block_dz, "hydrostatic block height [m]")
-        self.declare("grid_dx", "parameter", d.grid_dx, "node spacing of the wave-elevation grid [m]")
-        self.declare("T_f", "parameter", d.T_f, "time constant of the moving average of nu [s]")
-        self.declare("radiation", "parameter", "auto",
-                     "radiation data: 'auto', 'database' (required) or 'none' [-]")
-        self.declare("method", "parameter", d.method, "integrator: 'rk4' or 'heun' [-]")
-        self.declare("n_sub", "parameter", d.n_sub, "internal sub-steps per step (if dt_sub = 0) [-]")
-        self.declare("dt_sub", "parameter", 0.0, "internal sub-step, 0: use n_sub [s]")
+        for name, start, doc in _parameters():
+            self.declare(name, "parameter", start, doc)
         for src, doc in SOURCES.items():
             for a, u in zip(AXES, FORCE_UNIT):
                 self.declare(f"{a}_{src}", "input", 0.0, f"{doc} {a}, body axes about o [{u}]")
@@ -76,6 +78,7 @@ class Hull(ShipSlave):
             for a, u in zip(AXES, FORCE_UNIT):
                 self.declare(f"{a}_{src}", "output", 0.0, f"{doc} {a}, body axes about o [{u}]")
         self.state = None
+        self._t_out = None
 
     # ---- ShipSlave hooks ---------------------------------------------------------------------
     def setup_model(self):
