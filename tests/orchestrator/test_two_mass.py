@@ -60,3 +60,18 @@ def test_gauss_seidel_uses_newest_values(two_mass, tmp_path):
     dj = read_csv(rj.csv)
     # Jacobi: b held x1(0) = 1 over the step, so its F_c at t = h uses x1(0)
     assert_allclose(dj["b.F_c"][1], KC * (dj["b.x2"][1] - 1.0), rtol=1e-15, atol=0)
+
+
+def test_single_fmu_without_connections_is_exact(fixture_fmus, tmp_path):
+    """mass 1 alone (F_c = 0): x1 = cos t exactly (closed-form steps); 1.0 / 0.3 rounds up to
+    4 steps, so the last row is t = 1.2 (the communication step is never shortened)."""
+    import json
+    path = tmp_path / "one.json"
+    path.write_text(json.dumps({"name": "one", "experiment": {"stop": 1.0, "step": 0.3},
+                                "components": {"a": {"fmu": str(fixture_fmus["mass_a"])}}}))
+    r = run(path, out_dir=tmp_path / "o")
+    d = read_csv(r.csv)
+    assert r.steps == 4
+    assert_allclose(d["time"], [0.0, 0.3, 0.6, 0.9, 1.2], rtol=0, atol=1e-15)
+    assert_allclose(d["a.x1"], np.cos(d["time"]), rtol=0, atol=1e-14)
+    assert_allclose(d["a.v1"], -np.sin(d["time"]), rtol=0, atol=1e-14)
