@@ -7,8 +7,10 @@ fmi2SetReal, one fmi2DoStep, one fmi2GetReal, raw ctypes with prebuilt arrays) a
 fmpy's convenience methods (``setReal``/``doStep``/``getReal``). Results: microseconds per step
 (best of several interleaved repeats, since other processes share the cores). The master's overhead is its time minus the bare-calls time.
 
-Other components register benchmarks with :func:`register` or by shipping ``fmus/<name>/bench.py``
-with ``run_benchmarks() -> list[(label, value, unit)]``; all are run and printed in one table.
+Other components register benchmarks with :func:`register` or by shipping a module with
+``run_benchmarks() -> list[(label, value, unit)]`` as ``fmus/<name>/bench.py`` or
+``orchestrator/**/*bench*.py``; each is a group, printed under its name. ``--only NAME`` selects
+groups by substring, ``--list`` lists them.
 """
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ import importlib
 import tempfile
 import time
 from pathlib import Path
-from typing import Callable, List, Tuple
+from typing import Callable, List, Sequence, Tuple
 
 Row = Tuple[str, float, str]
 _REGISTRY: List[Callable[[], List[Row]]] = []
@@ -115,34 +117,70 @@ def master_benchmarks(n: int = 20000, repeats: int = 5) -> List[Row]:
             ("master overhead over the bare calls (gauss-seidel)", t[0] - t[2], "us/step")]
 
 
-def _discovered() -> List[Callable[[], List[Row]]]:
-    from .build import FMUS_DIR
-    found = []
-    for p in sorted(FMUS_DIR.glob("*/bench.py")):
-        mod = importlib.import_module(f"fmus.{p.parent.name}.bench")
-        if hasattr(mod, "run_benchmarks"):
-            found.append(mod.run_benchmarks)
-    return found
+def _modules() -> List[str]:
+    """Benchmark modules: ``fmus/<name>/bench.py`` and ``orchestrator/**/*bench*.py`` (not this one)."""
+    from .build import FMUS_DIR, REPO
+    names = [f"fmus.{p.parent.name}.bench" for p in sorted(FMUS_DIR.glob("*/bench.py"))]
+    here = Path(__file__).resolve()
+    for p in sorted((REPO / "orchestrator").rglob("*bench*.py")):
+        if p.resolve() != here and "__pycache__" not in p.parts:
+            names.append(".".join(p.relative_to(REPO).with_suffix("").parts))
+    return names
 
 
-def run_all(quick: bool = False) -> List[Row]:
-    n = 2000 if quick else 20000
-    rows = master_benchmarks(n=n, repeats=3 if quick else 5)
-    for fn in _REGISTRY + _discovered():
+def groups() -> List[Tuple[str, Callable[[], List[Row]]]]:
+    """(group name, function) for every benchmark: "master" first, then registered, then discovered."""
+    out: List[Tuple[str, Callable[[], List[Row]]]] = [("master", master_benchmarks)]
+    out += [(f"{fn.__module__}.{fn.__name__}", fn) for fn in _REGISTRY]
+    for name in _modules():
         try:
-            rows.extend(fn())
+            mod = importlib.import_module(name)
+        except Exception as exc:  # noqa: BLE001 - report, keep going
+            out.append((name, _broken(exc)))
+            continue
+        if hasattr(mod, "run_benchmarks"):
+            out.append((name, mod.run_benchmarks))
+    return out
+
+
+def _broken(exc: Exception) -> Callable[[], List[Row]]:
+    def fn() -> List[Row]:
+        raise exc
+    return fn
+
+
+def run_all(quick: bool = False, only: Sequence[str] = ()) -> List[Tuple[str, List[Row]]]:
+    """Run every benchmark group whose name contains one of ``only`` (all when empty)."""
+    results = []
+    for name, fn in groups():
+        if only and not any(o in name for o in only):
+            continue
+        try:
+            if fn is master_benchmarks:
+                rows = master_benchmarks(n=2000 if quick else 20000, repeats=3 if quick else 5)
+            else:
+                rows = list(fn())
         except Exception as exc:  # noqa: BLE001 - one broken benchmark must not hide the others
-            rows.append((f"{fn.__module__}.{fn.__name__} FAILED: {exc}", float("nan"), ""))
-    return rows
+            rows = [(f"FAILED: {type(exc).__name__}: {exc}", float("nan"), "")]
+        results.append((name, rows))
+    return results
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--quick", action="store_true", help="fewer steps (a smoke test)")
+    p.add_argument("--quick", action="store_true", help="fewer steps for the master benchmark")
+    p.add_argument("--only", action="append", default=[], metavar="NAME",
+                   help="run only groups whose name contains NAME (repeatable), e.g. master, fmus.hull")
+    p.add_argument("--list", action="store_true", help="list the benchmark groups and exit")
 
 
 def main(args) -> int:
-    rows = run_all(quick=getattr(args, "quick", False))
-    width = max(len(r[0]) for r in rows)
-    for label, value, unit in rows:
-        print(f"{label.ljust(width)}  {value:10.2f} {unit}")
+    if getattr(args, "list", False):
+        for name, _ in groups():
+            print(name)
+        return 0
+    for name, rows in run_all(quick=getattr(args, "quick", False), only=getattr(args, "only", [])):
+        print(f"[{name}]")
+        width = max([len(r[0]) for r in rows] + [10])
+        for label, value, unit in rows:
+            print(f"  {label.ljust(width)}  {value:12.3f} {unit}")
     return 0

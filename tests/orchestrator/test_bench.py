@@ -12,3 +12,23 @@ def test_master_benchmark_rows():
     assert any(l.startswith("bare FMI calls") for l in labels)
     assert all(math.isfinite(v) and u == "us/step" for _, v, u in rows)
     assert all(v > 0 for l, v, _ in rows if "overhead" not in l)
+
+
+def test_registered_and_discovered_groups(monkeypatch, capsys):
+    from orchestrator import bench
+    monkeypatch.setattr(bench, "_REGISTRY", [])
+
+    @bench.register
+    def my_bench():
+        return [("thing", 1.5, "ms")]
+
+    def broken():
+        raise RuntimeError("no data")
+    bench.register(broken)
+    names = [n for n, _ in bench.groups()]
+    assert names[0] == "master" and any(n.endswith("my_bench") for n in names)
+    out = dict(bench.run_all(only=["my_bench", "broken"]))
+    assert len(out) == 2                                         # only the selected groups ran
+    mine, bad = (out[n] for n in names if n.endswith(("my_bench", "broken")))
+    assert mine == [("thing", 1.5, "ms")]
+    assert bad[0][0] == "FAILED: RuntimeError: no data" and math.isnan(bad[0][1])   # reported, not raised
