@@ -92,9 +92,6 @@ class Master:
                 k += len(names)
         self.buf = np.zeros(k)
         self._zeros = np.zeros(k)
-        self.real = np.zeros(k, dtype=bool)
-        for (name, var), s in self.slot.items():
-            self.real[s] = self.instances[name].model.variables[var].type == "Real"
         for name, inst in self.instances.items():
             inst.bind_real_outputs(self.buf)
             conns = [c for c in self.system.connections if c.dst == name]
