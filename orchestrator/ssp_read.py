@@ -4,8 +4,9 @@ Supported (what :mod:`orchestrator.ssp_export` writes and what libcosim/Ecos rea
 ``ssd:System`` of FMU components, typed or untyped connectors, connections between component
 connectors with an optional ``ssc:LinearTransformation``, parameter bindings with inline or
 ``.ssv`` parameter sets (applied in document order, later values win, as SSP specifies), the
-default experiment with the OSP ``FixedStepAlgorithm`` step. The algorithm is our own annotation's
-if present, else ``jacobi`` (the semantics of OSP's fixed-step algorithm).
+default experiment with the OSP ``FixedStepAlgorithm`` step. The algorithm and the recorded
+variables are our own annotation's if present, else ``jacobi`` (the semantics of OSP's fixed-step
+algorithm) and every output.
 
 Refused with :class:`~orchestrator.errors.BadInput` (message: file, element, what is wrong):
 missing/wrong namespace prefixes (libcosim and Ecos match the literal ``ssd:``/``ssc:``/``ssv:``
@@ -173,6 +174,16 @@ def experiment(root: ET.Element, where: str) -> Dict[str, Any]:
     return exp
 
 
+def recorded(root: ET.Element) -> Optional[List[str]]:
+    """``inst.var`` names of our annotation's ``orch:Record``, or None (record all outputs)."""
+    anns = root.find(q("ssd:Annotations"))
+    for ann in [] if anns is None else anns.findall(q("ssc:Annotation")):
+        if ann.get("type") == ORCH_ANNOTATION:
+            for rec in ann.iter(f"{{{NS['orch']}}}Record"):
+                return [v.get("name", "") for v in rec.iter(f"{{{NS['orch']}}}Variable")]
+    return None
+
+
 def ssd_to_wiring(ssd: Path, where: str) -> Dict[str, Any]:
     """The wiring document of the SSD at ``ssd`` (FMU paths absolute); see the module docstring."""
     root, prefixes = read_xml_file(ssd, where)
@@ -198,8 +209,12 @@ def ssd_to_wiring(ssd: Path, where: str) -> Dict[str, Any]:
     conns = [connection(c, k, connectors, where)
              for k, c in enumerate([] if conns_el is None else conns_el.findall(q("ssd:Connection")))]
     name = identifier(root.get("name") or system.get("name") or ssd.stem)
-    return {"name": name, "experiment": experiment(root, where), "components": components,
-            "connections": conns, "x-connectors": connectors}
+    doc = {"name": name, "experiment": experiment(root, where), "components": components,
+           "connections": conns, "x-connectors": connectors}
+    record = recorded(root)
+    if record:
+        doc["record"] = record
+    return doc
 
 
 def check_connectors(system, connectors: Dict[str, Dict], where: str) -> None:

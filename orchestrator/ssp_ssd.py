@@ -12,7 +12,8 @@ What is written (every element with a literal prefix, see :mod:`orchestrator.ssp
   name, so one same-named set per component is what both apply. Inline by default, or one ``.ssv``
   file per component (``parameters/<component>.ssv``, referenced with ``source``);
 * ``ssd:DefaultExperiment`` start/stop with the OSP ``FixedStepAlgorithm`` annotation giving the
-  step (libcosimpy segfaults without it), plus our own annotation with the master's algorithm.
+  step (libcosimpy segfaults without it), plus our own annotation (ignored by other tools) with
+  the master's algorithm and the recorded variables.
 """
 from __future__ import annotations
 
@@ -132,5 +133,8 @@ def build_ssd(system: System, sources: Dict[str, str], ssv: bool = False,
     _units(root, [(system.components[i].model, n) for i, n in names.items()])
     _experiment(root, system)
     ann = sub(sub(root, "ssd:Annotations"), "ssc:Annotation", type=ORCH_ANNOTATION)
-    sub(ann, "orch:Experiment", algorithm=system.experiment.algorithm)
+    exp = sub(ann, "orch:Experiment", algorithm=system.experiment.algorithm)
+    rec = sub(exp, "orch:Record")  # ssc:Annotation allows one child element
+    for inst, var in system.record:
+        sub(rec, "orch:Variable", name=f"{inst}.{var}")
     return root, ssv_files

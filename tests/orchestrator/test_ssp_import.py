@@ -209,3 +209,14 @@ def test_cli_run_of_an_ssp(archive, tmp_path):
     r = subprocess.run([sys.executable, "-m", "orchestrator", "run", str(bad)], capture_output=True,
                        text=True, env=env, timeout=120)
     assert r.returncode == 2 and "billion laughs" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_record_list_survives_the_round_trip(wiring, tmp_path):
+    import json
+    doc = json.loads(wiring.read_text())
+    doc["record"] = ["b.F_c", "a.*"]
+    path = wiring.parent / "recorded.json"
+    path.write_text(json.dumps(doc))
+    s = load_ssp(export_ssp(path, tmp_path / "rec.ssp"))
+    assert s.record == (("b", "F_c"), ("a", "x1"), ("a", "v1"))
+    assert s.record == load_wiring(path).record
