@@ -133,10 +133,10 @@ def component(comp: ET.Element, base: Path, where: str) -> Tuple[str, Dict[str, 
 
 def connection(c: ET.Element, k: int, connectors: Dict[str, Dict], where: str) -> Dict[str, Any]:
     ends = {}
+    entry = f"{where}: Connection[{k}] ({c.get('startElement')}.{c.get('startConnector')} -> " \
+            f"{c.get('endElement')}.{c.get('endConnector')})"
     for side in ("start", "end"):
         elem, conn = c.get(f"{side}Element"), c.get(f"{side}Connector")
-        entry = f"{where}: Connection[{k}] ({c.get('startElement')}.{c.get('startConnector')} -> " \
-                f"{c.get('endElement')}.{c.get('endConnector')})"
         if not elem:
             raise BadInput(f"{entry}: connectors of the system itself are not supported (flat system)")
         if elem not in connectors:
