@@ -111,3 +111,14 @@ def test_libcosim_runs_the_osp_system_structure_of_track_3dof(tmp_path):
     assert (folder / "resources" / "Hull_OspModelDescription.xml").is_file()
     root = _osp_vs_ssp(folder, tmp_path, ("hull.x", "hull.y", "hull.psi", "hull.X_act", "hull.N_env"), 1.0)
     assert len(root.findall(f".//{{{NS_SS}}}VariableGroupConnection")) == 4
+
+
+@pytest.mark.skipif("write_osp_model_description" not in (REPO / "orchestrator" / "build.py").read_text(),
+                    reason="orchestrator/build.py does not call osp.write_osp_model_description yet")
+def test_build_writes_the_model_description_beside_each_fmu():
+    for name in ("hull", "environment", "propulsion", "controller"):
+        fmu = _built(name)
+        model = read_model(fmu)
+        path = fmu.parent / f"{model.model_name}_OspModelDescription.xml"
+        assert path.is_file(), path
+        assert ET.parse(path).getroot().tag == f"{{{NS_MD}}}OspModelDescription"
