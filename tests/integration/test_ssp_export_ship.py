@@ -63,3 +63,18 @@ def test_hull_and_environment_get_the_same_sea_state_in_radians(exported):
     deg = {k[:-4]: v for s in doc.get("parameter_sets", {}).values() for k, v in s.items() if k.endswith("_deg")}
     for key, degrees in deg.items():
         assert hull[key] == math.radians(degrees)
+
+
+def test_running_the_exported_system_reproduces_the_wiring_file(exported, tmp_path):
+    # same FMUs, parameters, connections and algorithm in the same master: bit-identical results
+    import numpy as np
+    from orchestrator.runner import run
+    wiring, archive = exported
+    a = run(wiring, out_dir=tmp_path / "json", stop_time=0.5)
+    b = run(archive, out_dir=tmp_path / "ssp", stop_time=0.5)
+    assert a.status == b.status == "ok"
+    ra = np.genfromtxt(a.csv, delimiter=",", names=True, deletechars="")
+    rb = np.genfromtxt(b.csv, delimiter=",", names=True, deletechars="")
+    assert ra.dtype.names == rb.dtype.names and len(ra) == 11
+    for name in ra.dtype.names:
+        np.testing.assert_array_equal(rb[name], ra[name], err_msg=name)
