@@ -64,7 +64,10 @@ def run_tasks(client: Any, system: System, tasks: List[Task], on_row: Callable[[
     if not tasks:
         return
     client.register_plugin(PreloadPlugin())
-    shared = client.scatter(system, broadcast=True)
+    # hash=False: a fresh key per invocation; with the content hash, a second campaign on the same
+    # client reused the key of the first one's scatter while it was being released, and its tasks
+    # were cancelled ("lost dependencies") or hung
+    shared = client.scatter(system, broadcast=True, hash=False)
     futures = {client.submit(run_case, t, shared, pure=False, key=f"run-{t.case_id}-{os.urandom(4).hex()}"): t
                for t in tasks}
     bar = _bar(total, total - len(tasks), progress)
