@@ -35,9 +35,13 @@ _SMALL = 8
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
-#: instance name -> message deque. fmpy's native logger proxy (which formats the variadic message)
-#: keeps ONE target per process, so every instance shares one callback struct and messages are
-#: routed by instance name (unique within a system).
+#: instance name -> message deque; one callback struct for every instance, messages routed by
+#: instance name (unique within a system). fmpy's native logger proxy (which would format the
+#: variadic printf arguments) is NOT used: it keeps ONE target per process, which
+#: ``fmpy.simulate_fmu(logger=...)`` replaces by a callback that is garbage-collected afterwards,
+#: so any later log message through the proxy crashes the process (seen in the test suite). The
+#: message is thus the FMU's format string as is: complete for pythonfmu FMUs, which pass the
+#: text itself; printf-style FMUs show their format without the values.
 _SINKS: Dict[bytes, Deque[Tuple[str, str]]] = {}
 _CALLBACKS = None
 
@@ -55,12 +59,10 @@ def _callbacks():
     if _CALLBACKS is None:
         from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
                                fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
-        from fmpy.logging import addLoggerProxy
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(_log)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(cb))
         _CALLBACKS = cb
     return _CALLBACKS
 
