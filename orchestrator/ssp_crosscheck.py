@@ -117,16 +117,22 @@ def crosscheck(system_path, out_dir, stop_time: Optional[float] = None,
     return check
 
 
-def main(argv: Optional[List[str]] = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m orchestrator.ssp_crosscheck",
-                                description="libcosim vs our master (Jacobi) on one SSP system")
+def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("system", help="wiring file (JSON) or .ssp/.ssd/SSP folder")
     p.add_argument("--stop-time", type=float)
     p.add_argument("--var", action="append", help=f"inst.var (default {' '.join(DEFAULT_VARS)})")
     p.add_argument("--rtol", type=float, default=1e-9)
     p.add_argument("--atol", type=float, default=1e-12, help="absolute floor [SI] (default 1e-12)")
     p.add_argument("--out", help="work folder (default: a temporary folder)")
-    args = p.parse_args(argv)
+
+
+def main(args) -> int:
+    """Entry point for ``python -m orchestrator.ssp_crosscheck`` (argv list) or the CLI table (Namespace)."""
+    if not isinstance(args, argparse.Namespace):
+        p = argparse.ArgumentParser(prog="python -m orchestrator.ssp_crosscheck",
+                                    description="libcosim vs our master (Jacobi) on one SSP system")
+        add_arguments(p)
+        args = p.parse_args(args)
     variables = args.var or list(DEFAULT_VARS)
     try:
         with tempfile.TemporaryDirectory(prefix="crosscheck_") as tmp:
@@ -144,4 +150,4 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
