@@ -140,3 +140,16 @@ def test_full_track_agrees_with_libcosim(tmp_path, scenario):
                    "libcosim's first step sees no actuator force (see module docstring)")
 def test_track_3dof_plain_builds_agree_with_libcosim(tmp_path):
     assert _ship_check("track_3dof.json", tmp_path, init_aware=False, stop=1.0).ok(1e-9)
+
+
+def test_crosscheck_command_exit_codes(fixture_wiring, tmp_path):
+    def cli(*extra):
+        return subprocess.run([sys.executable, "-m", "orchestrator.ssp_crosscheck", str(fixture_wiring),
+                               "--stop-time", "1", *extra], capture_output=True, text=True, cwd=REPO, timeout=300)
+    ok = cli("--var", "a.x1")
+    assert ok.returncode == 0 and ok.stdout.strip().endswith("OK: rtol 1e-09, atol 1e-12"), ok.stdout + ok.stderr
+    # the engines differ by a few ulp (the step libcosim passes): a zero tolerance must fail
+    strict = cli("--var", "a.x1", "--rtol", "0", "--atol", "0")
+    assert strict.returncode == 1 and "FAILED" in strict.stdout
+    bad = cli("--var", "a.nope")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "nope" in bad.stderr
