@@ -99,3 +99,32 @@ def test_sub_step_larger_than_step_fails_first_step(fmu_path):
                        logger=logger, debug_logging=True)
     assert res["time"].max() == 0.0
     assert any("t=0: dt_sub = 0.1 is out of range" in m for m in messages)
+
+
+_SUBPROCESS = r"""
+import json, sys
+sys.path.insert(0, sys.argv[2])
+from test_hull_fmu_run import run_fmu
+out = run_fmu(sys.argv[1], sys.argv[3], int(sys.argv[4]))
+import fmus
+print(json.dumps({"fmus": fmus.__file__, "out": [v.hex() for v in out.ravel().tolist()]}))
+"""
+
+
+def test_bundled_copy_reproduces_the_source_bit_for_bit(fmu_path, tmp_path):
+    """In a fresh process that never imported the project, the FMU runs its *bundled* fmus
+    package (resources/ first on sys.path); its trajectory equals the in-process one."""
+    import inspect
+    import json
+    import subprocess
+    import sys
+    helper = tmp_path / "test_hull_fmu_run.py"
+    helper.write_text("import numpy as np\nfrom fmpy import extract, read_model_description\n"
+                      "from fmpy.fmi2 import FMU2Slave\nSTATES = %r\nH = %r\n" % (STATES, H)
+                      + inspect.getsource(run_fmu))
+    proc = subprocess.run([sys.executable, "-c", _SUBPROCESS, fmu_path, str(tmp_path), "6dof", "60"],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=300, check=True)
+    res = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert "resources" in res["fmus"]                      # the bundled copy was imported
+    got = np.array([float.fromhex(v) for v in res["out"]]).reshape(60, 12)
+    assert np.array_equal(got, run_fmu(fmu_path, "6dof", 60))
