@@ -2,7 +2,7 @@
 
 The paper's sum (eq. 9, ``blockmesh.submerged_direct``) costs 32000 blocks x 650 components per
 evaluation. Two exact-or-nearly-exact shortcuts make it ~1000x cheaper (accuracy: docs/hull.md,
-tests/unit/hull/test_hydrostatics_fast.py):
+tests/unit/hull/test_hydrostatics.py):
 
 1. Columns. The blocks of one column share (x_b, y_b); their NED centroids lie on a straight line,
    so with the surface elevation ``zeta*`` taken where the column pierces the surface the depth
