@@ -15,18 +15,23 @@ Identification (Kristiansen, Hjulstad & Egeland 2005; Perez & Fossen 2008 sectio
    feedthrough D' is dropped (D = 0: relative degree one, K(0+) != 0) and reported;
 5. C is re-estimated by linear least squares against K(t) with the zero at s = 0 imposed
    (K_hat(0) = int K dt = B(0) = 0): without it, the small static gain error of the
-   realization made Re K_hat(jw) < 0 near w = 0 (up to -5 % of the peak damping).
+   realization made Re K_hat(jw) < 0 near w = 0 (up to -5 % of the peak damping);
+6. (only if the error target is missed) A refined by scipy.optimize.least_squares with C
+   re-solved inside (variable projection), starting from the balanced model.
 Order selection: the lowest n in 2..8 that is stable, passive (diagonal entries), and has a
-normalized RMS error below NRMSE_TARGET; otherwise the passing model of lowest error.
+normalized RMS error below NRMSE_TARGET; otherwise the passing model of lowest error, then
+refined by nonlinear least squares on A (6.; kept only if still stable with Re(poles) < -0.01,
+passive, and better).
 """
 from __future__ import annotations
 
 import numpy as np
-from scipy import linalg, special
+from scipy import linalg, optimize, special
 
 from fmus.hull.hydrodb.interp import FrequencyTables
 
-TS = 0.05             #: sampling interval of K(t) [s]
+TS = 0.05             #: default sampling interval of K(t) [s]
+TS_CANDIDATES = (0.05, 0.2)  #: sampling intervals tried per entry [s]
 T_END = 60.0          #: length of K(t) used in the fit [s]
 W_NUM = 40.0          #: numerical integration up to this frequency [rad/s]
 DW = 0.002            #: integration step [rad/s]
@@ -36,6 +41,7 @@ NRMSE_TARGET = 0.01   #: error below which the lowest order is taken [-]
 PASSIVITY_TOL = 1e-3  #: Re K(jw) >= -PASSIVITY_TOL * max_w B_kk(w) counts as passive (the
                       #: dropped feedthrough D' ~ Ts^2 |K'(0)| / 4 shifts Re K by -D')
 SIGNIFICANCE = 0.01   #: keep (k, l) if max|B_kl| >= SIGNIFICANCE * sqrt(max B_kk * max B_ll)
+POLE_MARGIN = 0.01    #: refined poles must satisfy Re < -POLE_MARGIN [1/s]
 CANDIDATES = [(k, k) for k in range(6)] + [(0, 4), (4, 0), (1, 3), (3, 1), (1, 5), (5, 1),
                                            (3, 5), (5, 3)]
 
@@ -142,6 +148,33 @@ def frequency_response(A, B, C, w: np.ndarray) -> np.ndarray:
     return (cb[None, :] / (1j * w[:, None] - lam[None, :])).sum(axis=1)
 
 
+def _modal_impulse(A, B, t) -> np.ndarray:
+    lam, V = linalg.eig(A)
+    return ((np.exp(np.outer(t, lam)) * linalg.solve(V, B)) @ V.T).real
+
+
+def refine(A, B, t: np.ndarray, K: np.ndarray, max_nfev: int = 60):
+    """Nonlinear least-squares refinement of A (variable projection: C from refit_output).
+
+    Starts from the balanced realization; poles are kept left of -POLE_MARGIN (time constants
+    below 100 s). Returns (A, C); the caller re-checks stability and passivity.
+    """
+    n, scale = A.shape[0], float(np.linalg.norm(K))
+
+    def residual(x):
+        a = x.reshape(n, n)
+        if np.linalg.eigvals(a).real.max() >= -POLE_MARGIN:
+            return np.ones(len(t))
+        E = _modal_impulse(a, B, t)
+        null = linalg.null_space(linalg.solve(a, B)[None, :])
+        z = linalg.lstsq(E @ null, K)[0]
+        return (E @ null @ z - K) / scale
+
+    sol = optimize.least_squares(residual, A.ravel(), method="trf", max_nfev=max_nfev)
+    a = sol.x.reshape(n, n)
+    return a, refit_output(a, B, t, K)
+
+
 def _passivity_grid() -> np.ndarray:
     return np.concatenate([np.linspace(0.0, 5.0, 1001)[1:], np.geomspace(5.0, 1e3, 300)[1:]])
 
@@ -186,19 +219,38 @@ def fit_entry(K: np.ndarray, t: np.ndarray, diagonal: bool, b_peak: float) -> di
             return cand
     if best is None:
         raise RuntimeError("no stable and passive model of order <= 8")
-    return best
+    return _try_refine(best, t, K, diagonal, b_peak)
 
 
-def fit_all(tables: FrequencyTables, ts: float = TS, t_end: float = T_END) -> list:
-    """Fit every significant entry; list of dicts (k, l, A, B, C, order, nrmse, checks)."""
-    t = time_grid(ts, t_end)
-    K = retardation_functions(tables, t)
+def _try_refine(best: dict, t, K, diagonal: bool, b_peak: float) -> dict:
+    """Refine the best balanced model if it misses NRMSE_TARGET; keep it only if it still passes."""
+    A, C = refine(best["A"], best["B"], t, K)
+    chk = check_model(A, best["B"], C, t, K, diagonal, b_peak)
+    if chk["max_pole_real"] < -POLE_MARGIN and chk["passive"] and chk["nrmse"] < best["nrmse"]:
+        return dict(best, **chk, A=A, C=C, refined=True)
+    return dict(best, refined=False)
+
+
+def fit_all(tables: FrequencyTables, ts_candidates=TS_CANDIDATES, t_end: float = T_END) -> list:
+    """Fit every significant entry; list of dicts (k, l, A, B, C, order, nrmse, checks, ts).
+
+    Each entry is fitted from K sampled at every ts in ``ts_candidates``; the model of lowest
+    error is kept (0.05 s suits the heave/roll/pitch kernels, 0.2 s the slowly converging
+    surge). K_lk = K_kl (B symmetrized), so a transposed entry reuses the fit.
+    """
     B = tables.damping(tables.omega)
     peaks = np.abs(B).max(axis=0)
-    models = []
+    grids = [(ts, time_grid(ts, t_end)) for ts in ts_candidates]
+    kernels = [retardation_functions(tables, t) for _, t in grids]
+    done, models = {}, []
     for k, l in significant_entries(B):
-        m = fit_entry(K[:, k, l], t, k == l, float(np.sqrt(peaks[k, k] * peaks[l, l])))
-        m.update(k=k, l=l, K0=float(K[0, k, l]), K_end_ratio=float(abs(K[-1, k, l]) /
-                                                                  np.abs(K[:, k, l]).max()))
-        models.append(m)
+        key = (min(k, l), max(k, l))
+        if key not in done:
+            fits = []
+            for (ts, t), K in zip(grids, kernels):
+                m = fit_entry(K[:, k, l], t, k == l, float(np.sqrt(peaks[k, k] * peaks[l, l])))
+                fits.append(dict(m, ts=ts, K0=float(K[0, k, l]),
+                                 K_end_ratio=float(abs(K[-1, k, l]) / np.abs(K[:, k, l]).max())))
+            done[key] = min(fits, key=lambda f: f["nrmse"])
+        models.append(dict(done[key], k=k, l=l))
     return models
