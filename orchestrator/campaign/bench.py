@@ -11,6 +11,7 @@ The machine may be shared: the rows are single measurements, best read next to `
 from __future__ import annotations
 
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -50,23 +51,24 @@ def _campaign(tmp: Path, n_runs: int, stop: float, fixture_steps: int) -> Tuple[
     return path, label
 
 
-def _serial(campaign: Path, out: Path) -> float:
-    """Wall time of the campaign's cases run one after another in this process (after a warm-up)."""
+def _serial(campaign: Path, out: Path) -> Tuple[float, float]:
+    """(wall, CPU) time of the campaign's cases run one after another in this process (after a warm-up)."""
     from ..runner import run
     from .sweep import prepare
     p = prepare(campaign, out)
     exp = p.campaign.experiment
     run(p.system, out_dir=out / "warm", stop_time=exp.get("stop"), overrides=p.cases[0].overrides)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for case in p.cases:
         result = run(p.system, out_dir=out / case.case_id, stop_time=exp.get("stop"), overrides=case.overrides)
         if result.status != "ok":
             raise RuntimeError(f"serial run {case.case_id} failed: {result.message}")
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.thread_time() - c0
 
 
-def _parallel(campaign: Path, out: Path, workers: int) -> Tuple[float, float]:
-    """(cluster start-up [s], campaign wall time on the warm cluster [s])."""
+def _parallel(campaign: Path, out: Path, workers: int) -> Tuple[float, float, float]:
+    """(cluster start-up, campaign wall time on the warm cluster, CPU time of its tasks) [s]."""
+    from .summary import read_summary, to_float
     from .execute import dask_client
     from .sweep import run_campaign
     t0 = time.perf_counter()
@@ -79,23 +81,33 @@ def _parallel(campaign: Path, out: Path, workers: int) -> Tuple[float, float]:
         wall = time.perf_counter() - t1
     if res.failed:
         raise RuntimeError(f"campaign runs failed: {', '.join(res.failed)}")
-    return startup, wall
+    cpu = sum(to_float(r.get("cpu_time_s")) or 0.0 for r in read_summary(res.summary))
+    return startup, wall, cpu
 
 
-def run_benchmarks(n_runs: int = 8, workers: int = 2, stop: float = 3.0,
+def run_benchmarks(n_runs: int = 8, workers: int = 2, stop: float = 10.0,
                    fixture_steps: int = 20000) -> List[Row]:
     """Rows (label, value, unit) for ``python -m orchestrator bench``."""
     with tempfile.TemporaryDirectory(prefix="campaign_bench_") as tmp:
         tmp_path = Path(tmp)
         campaign, label = _campaign(tmp_path, n_runs, stop, fixture_steps)
-        serial = _serial(campaign, tmp_path / "serial")
-        startup, parallel = _parallel(campaign, tmp_path / "dask", workers)
+        load0 = os.getloadavg()[0]
+        serial, cpu_serial = _serial(campaign, tmp_path / "serial")
+        startup, parallel, cpu_tasks = _parallel(campaign, tmp_path / "dask", workers)
+        load1 = os.getloadavg()[0]
     return [
         (f"campaign: {n_runs} runs one after another ({label})", serial, "s"),
         (f"campaign: {n_runs} runs on {workers} local Dask workers (warm)", parallel, "s"),
         (f"campaign speed-up, {workers} workers over serial (target >= 1.8 on 2 cores)", serial / parallel, "x"),
         (f"campaign: LocalCluster start-up, {workers} workers", startup, "s"),
-        (f"campaign speed-up including the cluster start-up", serial / (parallel + startup), "x"),
+        ("campaign speed-up including the cluster start-up", serial / (parallel + startup), "x"),
+        ("campaign: CPU time of a run in a worker / in this process (1 = no overhead)",
+         cpu_tasks / cpu_serial if cpu_serial > 0 else float("nan"), "x"),
+        ("campaign: serial CPU time / wall time (< 1: the machine is shared)", cpu_serial / serial, "-"),
+        (f"campaign: speed-up to expect on {workers} idle cores ({workers} / CPU-time ratio)",
+         workers * cpu_serial / cpu_tasks if cpu_tasks > 0 else float("nan"), "x"),
+        (f"load average (1 min) before / after the campaign benchmark, {os.cpu_count()} CPUs",
+         max(load0, load1), f"(before {load0:.1f}, after {load1:.1f})"),
     ]
 
 

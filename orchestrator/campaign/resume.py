@@ -51,7 +51,7 @@ def _row_usable(row: Optional[Dict[str, str]], case: Case, metrics: Sequence[str
 
 
 def finished_row(case: Case, run_dir: Path, old: Optional[Dict[str, str]], expected: Dict[str, Any],
-                 system: System, metrics: Sequence[str]) -> Optional[Dict[str, Any]]:
+                 metrics: Sequence[str]) -> Optional[Dict[str, Any]]:
     """The summary row of an already finished case, or None if it must run (see module docstring)."""
     run = _read_run(run_dir / "run.json")
     usable = _row_usable(old, case, metrics)
@@ -62,7 +62,7 @@ def finished_row(case: Case, run_dir: Path, old: Optional[Dict[str, str]], expec
     if usable:
         return dict(old)
     try:
-        values = metrics_of_run(system, case.overrides, run_dir, metrics)
+        values = metrics_of_run(run_dir, metrics)
     except Exception:  # noqa: BLE001 - unreadable results: run again
         return None
     return {"case_id": case.case_id, **case.values, **values, "status": "ok",

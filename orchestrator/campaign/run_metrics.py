@@ -1,34 +1,36 @@
-"""The metrics of one run, picked from the scenario (uses the pure functions of orchestrator.metrics).
+"""The metrics of one run: the scenario's (orchestrator.scenario_metrics) and column statistics.
 
-Scenario, from the system: a ``controller`` instance in mode ``turning_circle`` -> turning circle
-(:func:`~orchestrator.metrics.turning_circle_metrics` with the controller's ``t_turn`` and
-``delta_turn``); any other ``controller`` -> track keeping
-(:func:`~orchestrator.metrics.tracking_metrics` on ``e_x, e_y, e_psi``, convergence bands
-``|e_y| <= Phi_2`` and ``|e_psi| <= Phi_3`` as in the scenario plots, torque flag
-``propulsion.sat_torque``); no controller -> no scenario metrics. Parameters are the run's
-(wiring file plus overrides) or, when not set, the FMU's start values.
+Scenario metrics are those of the report, computed by
+:func:`orchestrator.scenario_metrics.scenario_metrics` from the run's folder (it reads the applied
+parameters, overrides included, from run.json): turning circle when the ``controller`` is in mode
+``turning_circle``, track keeping for any other ``controller`` (6-DOF hulls add heave/roll/pitch
+statistics), none without a controller. The names a campaign may ask for are checked here against
+the scenario of the base system before any run.
 
-Besides the scenario metrics a campaign may ask for column statistics ``stat(instance.variable)``,
-``stat`` one of final, min, max, maxabs, mean, rms over the whole recorded run.
+Column statistics ``stat(instance.variable)``, ``stat`` one of final, min, max, maxabs, mean, rms,
+are taken over the whole recorded run of any recorded column.
 """
 from __future__ import annotations
 
 import re
+from pathlib import Path
 from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ..errors import BadInput
-from ..metrics import tracking_metrics, turning_circle_metrics
 from ..system import System
 
 TURNING: Dict[str, str] = {"advance": "m", "transfer": "m", "tactical_diameter": "m", "DT_prime": "-",
-                           "lateral_drift": "m", "steady_diameter": "m", "t90": "s", "t180": "s"}
+                           "lateral_drift": "m", "steady_diameter": "m", "t90": "s", "t180": "s",
+                           "u_approach": "m/s"}
 TRACKING: Dict[str, str] = {"t_converge": "s", "rms_e_x": "m", "max_e_x": "m", "rms_e_y": "m",
                             "max_e_y": "m", "rms_e_psi": "rad", "max_e_psi": "rad",
-                            "torque_saturated_fraction": "-"}
+                            "torque_saturated_fraction": "-", "t_x_inside": "s"}
+MOTIONS: Dict[str, str] = {"rms_z": "m", "rms_phi": "rad", "rms_theta": "rad"}   # 6-DOF hull only
 DEFAULTS = {"turning_circle": ("advance", "transfer", "tactical_diameter", "DT_prime", "lateral_drift"),
-            "track": tuple(TRACKING)}
+            "track": ("t_converge", "rms_e_x", "max_e_x", "rms_e_y", "max_e_y", "rms_e_psi", "max_e_psi",
+                      "torque_saturated_fraction")}
 STAT = re.compile(r"^(final|min|max|maxabs|mean|rms)\(([A-Za-z_]\w*)\.([A-Za-z_]\w*)\)$")
 _STATS = {"final": lambda a: a[-1], "min": np.min, "max": np.max, "maxabs": lambda a: np.max(np.abs(a)),
           "mean": np.mean, "rms": lambda a: np.sqrt(np.mean(a ** 2))}
@@ -44,25 +46,27 @@ def scenario(system: System) -> Optional[str]:
     return "turning_circle" if ctrl.parameters.get("mode") == "turning_circle" else "track"
 
 
-def parameter(system: System, inst: str, var: str, default: float) -> float:
-    """The run's value of ``inst.var`` (wiring/overrides, else the FMU start value, else default)."""
-    comp = system.components[inst]
-    if var in comp.parameters:
-        return float(comp.parameters[var])
-    v = comp.model.variables.get(var)
-    try:
-        return float(v.start) if v is not None and v.start is not None else default
-    except (TypeError, ValueError):
-        return default
+def _six_dof(system: System) -> bool:
+    hull = system.components.get("hull")
+    return hull is not None and hull.parameters.get("mode", "6dof") != "3dof"
+
+
+def known_metrics(system: System) -> Dict[str, str]:
+    """Scenario metric name -> unit for the scenario of ``system``."""
+    kind = scenario(system)
+    known = dict({"turning_circle": TURNING, "track": TRACKING}.get(kind, {}))
+    if kind is not None and _six_dof(system):
+        known.update(MOTIONS)
+    return known
 
 
 def check_metrics(names: Optional[Sequence[str]], system: System, where: str) -> Tuple[str, ...]:
     """Validated metric names (default: the scenario's); BadInput names the entry."""
     kind = scenario(system)
     if names is None:
-        names = DEFAULTS.get(kind, ())
+        names = DEFAULTS.get(kind, ()) + (tuple(MOTIONS) if kind == "track" and _six_dof(system) else ())
     columns = set(system.columns())
-    known = {"turning_circle": TURNING, "track": TRACKING}.get(kind, {})
+    known = known_metrics(system)
     for i, name in enumerate(names):
         m = STAT.match(name)
         col = f"{m.group(2)}.{m.group(3)}" if m else None
@@ -83,7 +87,7 @@ def metric_unit(name: str, system: System) -> str:
     if m:
         var = system.components[m.group(2)].model.variables[m.group(3)]
         return var.unit or _bracket(var.description) or "-"
-    return {**TURNING, **TRACKING}.get(name, "-")
+    return {**TURNING, **TRACKING, **MOTIONS}.get(name, "-")
 
 
 def _bracket(text: str) -> str:
@@ -91,27 +95,16 @@ def _bracket(text: str) -> str:
     return m.group(1) if m else ""
 
 
-def _scenario_values(system: System, d: Dict[str, np.ndarray]) -> Dict[str, Optional[float]]:
-    kind = scenario(system)
-    t = d["time"]
-    if kind == "turning_circle":
-        t_turn = parameter(system, "controller", "t_turn", 0.0)
-        delta = parameter(system, "controller", "delta_turn", np.radians(25.0))
-        return turning_circle_metrics(t, d["hull.x"], d["hull.y"], d["hull.psi"], t_turn, delta)
-    if kind == "track":
-        errors = {a: d[f"controller.e_{a}"] for a in ("x", "y", "psi")}
-        bounds = {"y": parameter(system, "controller", "Phi_2", 0.1),
-                  "psi": parameter(system, "controller", "Phi_3", 0.01)}
-        return tracking_metrics(t, errors, bounds, d.get("propulsion.sat_torque"))
-    return {}
-
-
-def compute_metrics(system: System, d: Dict[str, np.ndarray], names: Sequence[str]) -> Dict[str, Optional[float]]:
-    """``names`` -> value (None where undefined, e.g. no convergence) from recorded columns ``d``."""
+def compute_metrics(out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
+    """``names`` -> value (None where undefined, e.g. no convergence) for the run in ``out_dir``."""
+    from ..results import read_csv
+    d = read_csv(Path(out_dir) / "results.csv")
     if d["time"].size == 0:
         return {n: None for n in names}
-    wanted = [n for n in names if not STAT.match(n)]
-    scen = _scenario_values(system, d) if wanted else {}
+    scen: Dict[str, Optional[float]] = {}
+    if any(not STAT.match(n) for n in names):
+        from ..scenario_metrics import scenario_metrics
+        scen = scenario_metrics(out_dir)
     out: Dict[str, Optional[float]] = {}
     for name in names:
         m = STAT.match(name)

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..errors import BadInput
+from ..runner import apply_overrides
 from ..system import Experiment, System
 from ..wiring import check_experiment, load_wiring
 from .cases import Case, expand
@@ -61,8 +62,9 @@ def prepare(campaign_path, out_dir=None) -> Prepared:
     check_experiment(Experiment(exp.start, campaign.experiment.get("stop", exp.stop),
                                 campaign.experiment.get("step", exp.step),
                                 campaign.experiment.get("algorithm", exp.algorithm)), where)
-    metrics = check_metrics(campaign.metrics, system, where)
     cases = tuple(expand(campaign, system))
+    # the scenario (and 6-DOF or not) as the runs will have it: fixed overrides applied
+    metrics = check_metrics(campaign.metrics, apply_overrides(system, cases[0].overrides), where)
     out = Path(out_dir) if out_dir is not None else Path("results") / campaign.name
     return Prepared(campaign, system, cases, metrics, out)
 
@@ -83,7 +85,7 @@ def _split(p: Prepared) -> Tuple[Dict[str, Dict[str, Any]], List[Case]]:
     todo: List[Case] = []
     for case in p.cases:
         row = finished_row(case, p.out_dir / "runs" / case.case_id, old.get(case.case_id),
-                           expected, p.system, p.metrics)
+                           expected, p.metrics)
         if row is None:
             todo.append(case)
         else:

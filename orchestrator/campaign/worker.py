@@ -66,13 +66,10 @@ class Task:
     experiment: Dict[str, Any] = field(default_factory=dict)   # stop / step / algorithm
 
 
-def metrics_of_run(system: System, overrides: Dict[str, Any], out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
-    """Metrics of a finished run from its ``results.csv`` (parameters: ``system`` + ``overrides``)."""
-    from ..results import read_csv
-    from ..runner import apply_overrides
+def metrics_of_run(out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
+    """Metrics of a finished run from its folder (results.csv, run.json with the applied parameters)."""
     from .run_metrics import compute_metrics
-    data = read_csv(Path(out_dir) / "results.csv")
-    return compute_metrics(apply_overrides(system, overrides), data, names)
+    return compute_metrics(out_dir, names)
 
 
 def _simulate(task: Task, system: System) -> Dict[str, Any]:
@@ -83,14 +80,14 @@ def _simulate(task: Task, system: System) -> Dict[str, Any]:
     row: Dict[str, Any] = {"status": result.status, "error": " ".join(result.message.split()),
                            "sim_wall_time_s": result.wall_time}
     if result.status == "ok":
-        row["metrics"] = metrics_of_run(system, task.overrides, task.out_dir, task.metrics)
+        row["metrics"] = metrics_of_run(task.out_dir, task.metrics)
     return row
 
 
 def run_case(task: Task, system: System) -> Dict[str, Any]:
     """Run one case; returns a summary row (never raises). Runs one at a time per process."""
     with _ONE_RUN:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         Path(task.out_dir).mkdir(parents=True, exist_ok=True)
         try:
             row = _simulate(task, system)
@@ -98,5 +95,6 @@ def run_case(task: Task, system: System) -> Dict[str, Any]:
             row = {"status": "failed", "error": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
         row.setdefault("metrics", {})
         row.update(case_id=task.case_id, wall_time_s=time.perf_counter() - t0,
+                   cpu_time_s=time.thread_time() - c0,
                    worker=f"{socket.gethostname()}:{os.getpid()}")
         return row

@@ -17,8 +17,7 @@ from orchestrator.campaign.cases import expand  # noqa: E402
 from orchestrator.campaign.run_metrics import compute_metrics  # noqa: E402
 from orchestrator.campaign.spec import load_campaign  # noqa: E402
 from orchestrator.cli import main as cli_main  # noqa: E402
-from orchestrator.results import read_csv  # noqa: E402
-from orchestrator.runner import apply_overrides, run  # noqa: E402
+from orchestrator.runner import run  # noqa: E402
 from orchestrator.wiring import load_wiring  # noqa: E402
 
 METRICS = ["final(a.x1)", "maxabs(b.F_c)", "rms(b.x2)", "min(a.v1)"]
@@ -70,8 +69,7 @@ def test_four_runs_on_two_workers_equal_serial_runs(tmp_path, wiring, cluster):
         serial = run(wiring, out_dir=tmp_path / "serial" / case.case_id, stop_time=0.5,
                      overrides=case.overrides)
         assert serial.status == "ok" and serial.steps == 50
-        want = compute_metrics(apply_overrides(system, case.overrides),
-                               read_csv(serial.csv), METRICS)
+        want = compute_metrics(serial.out_dir, METRICS)
         # deterministic runs, same code: equal to the digits written (repr round-trips exactly)
         assert_allclose([float(row[m]) for m in METRICS], [want[m] for m in METRICS], rtol=1e-12, atol=0)
     assert sorted(p.name for p in res.plots) == ["metrics_hist.png", "metrics_vs_a.k1.png",

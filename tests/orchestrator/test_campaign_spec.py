@@ -95,35 +95,48 @@ def test_cli_bad_campaign_exit_2_one_line(tmp_path, wiring, capsys):
     assert cli_main(["sweep", str(tmp_path / "missing.json")]) == 2
 
 
-def _var(name, causality, start=None, unit=""):
-    return Variable(name, 0, "Real" if name != "mode" else "String", causality, "fixed"
-                    if causality == "parameter" else "continuous", start, unit, f"{name} [{unit or '-'}]")
+def _track_system(hull_mode):
+    """A system with a controller and a hull (variables only: no FMU behind it)."""
+    def var(name, causality, start=None):
+        vtype = "String" if name == "mode" else "Real"
+        return Variable(name, 0, vtype, causality, "fixed" if causality == "parameter" else "continuous",
+                        start, "m" if causality == "output" else "", f"{name} [m]")
+    comps = {}
+    for inst, outs in (("controller", ["e_x", "e_y", "e_psi"]), ("hull", ["x", "y", "psi", "z"])):
+        variables = {"mode": var("mode", "parameter", "smc"), **{n: var(n, "output") for n in outs}}
+        model = ModelInfo(Path(f"{inst}.fmu"), "g", inst, inst, variables)
+        params = {"mode": hull_mode} if inst == "hull" else {}
+        comps[inst] = Component(inst, inst, model.path, model, params)
+    record = tuple((i, v) for i, c in comps.items() for v in c.model.variables if v != "mode")
+    return System("track", None, "", Experiment(), comps, (), record)
 
 
-def _track_system(params):
-    names = [("mode", "parameter", "smc"), ("Phi_2", "parameter", "0.1"), ("Phi_3", "parameter", "0.01")]
-    outs = ["e_x", "e_y", "e_psi"]
-    variables = {n: _var(n, c, s) for n, c, s in names}
-    variables.update({n: _var(n, "output", unit="m") for n in outs})
-    model = ModelInfo(Path("controller.fmu"), "g", "Controller", "Controller", variables)
-    comp = Component("controller", "controller", Path("controller.fmu"), model, params)
-    return System("track", None, "", Experiment(), {"controller": comp}, (),
-                  tuple(("controller", n) for n in outs))
+def test_metric_names_follow_the_scenario():
+    six, three = _track_system("6dof"), _track_system("3dof")
+    assert check_metrics(None, six, "c.json")[-3:] == ("rms_z", "rms_phi", "rms_theta")
+    assert "rms_z" not in check_metrics(None, three, "c.json")
+    assert check_metrics(["max_e_y", "maxabs(hull.z)"], three, "c.json") == ("max_e_y", "maxabs(hull.z)")
+    with pytest.raises(BadInput, match=r"c.json: metrics\[0\]: unknown metric 'tactical_diameter'"):
+        check_metrics(["tactical_diameter"], six, "c.json")
+    with pytest.raises(BadInput, match=r"c.json: metrics\[1\]: unknown metric 'rms_z'"):
+        check_metrics(["t_converge", "rms_z"], three, "c.json")
 
 
-def test_tracking_metrics_use_the_runs_boundary_layers():
+def test_tracking_metrics_use_the_runs_applied_boundary_layers(tmp_path):
+    """Scenario metrics come from orchestrator.scenario_metrics with run.json's parameters."""
     t = np.linspace(0.0, 10.0, 1001)
-    d = {"time": t, "controller.e_x": 0.5 * np.exp(-t), "controller.e_y": 0.5 * np.exp(-t),
-         "controller.e_psi": 0.02 * np.exp(-t)}
-    errors = {a: d[f"controller.e_{a}"] for a in ("x", "y", "psi")}
-    system = _track_system({"Phi_2": 0.2})      # Phi_2 set by the run, Phi_3 from the FMU start value
-    names = check_metrics(None, system, "camp.json")
-    assert "t_converge" in names and "torque_saturated_fraction" in names
-    got = compute_metrics(system, d, names)
+    cols = {"time": t, "controller.e_x": 0.05 * np.exp(-t), "controller.e_y": 0.5 * np.exp(-t),
+            "controller.e_psi": 0.02 * np.exp(-t), "hull.z": 0.1 * np.sin(t)}
+    np.savetxt(tmp_path / "results.csv", np.column_stack(list(cols.values())), delimiter=",",
+               header=",".join(cols), comments="", fmt="%.17g")
+    (tmp_path / "run.json").write_text(json.dumps(
+        {"name": "track", "parameters": {"controller": {"mode": "smc", "Phi_2": 0.2}, "hull": {"mode": "3dof"}}}))
+    got = compute_metrics(tmp_path, ["t_converge", "rms_e_psi", "torque_saturated_fraction", "maxabs(hull.z)"])
+    errors = {a: cols[f"controller.e_{a}"] for a in ("x", "y", "psi")}
     want = tracking_metrics(t, errors, {"y": 0.2, "psi": 0.01})
     assert got["t_converge"] == want["t_converge"]
-    assert_allclose(got["t_converge"], np.log(0.5 / 0.2), atol=0.011)   # e_y = 0.2 at ln 2.5 (default Phi_2 = 0.1: ln 5)
+    # e_y = 0.2 at ln 2.5 (the wiring's Phi_2 = 0.1 would give ln 5), within one 0.01 s sample
+    assert_allclose(got["t_converge"], np.log(0.5 / 0.2), atol=0.011)
     assert got["rms_e_psi"] == want["rms_e_psi"]
     assert got["torque_saturated_fraction"] is None                   # sat_torque not recorded
-    with pytest.raises(BadInput, match=r"camp.json: metrics\[0\]: unknown metric 'tactical_diameter'"):
-        check_metrics(["tactical_diameter"], system, "camp.json")
+    assert_allclose(got["maxabs(hull.z)"], 0.1, rtol=1e-4)            # sin peak at t = pi/2, sampled at 0.01 s
