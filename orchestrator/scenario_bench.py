@@ -43,7 +43,7 @@ def scenario_rows(name: str, sim_time: float = SIM_TIME) -> List[Row]:
     from orchestrator.build import REPO
     system = load_wiring(REPO / "ssp" / f"{name}.json")
     system = system.with_experiment(stop=system.experiment.start + sim_time)
-    ip = run_inprocess(system, record=["hull.x"])
+    ip = run_inprocess(system)   # records the same columns the master reads
     init, cosim = _cosim_stepping(system)
     inside = sum(ip.do_step_time.values())
     rows: List[Row] = [
