@@ -10,7 +10,8 @@ imported by the host wins over the FMU's bundled copy (fmi-notes.md): source and
 After pythonfmu's build the modelDescription.xml is rewritten (:mod:`orchestrator.mdpost`): FMI 2
 units from the descriptions' ``[unit]``, and ``dependencies=""`` on the outputs when the wrapper
 class has ``direct_feedthrough = False``. pythonfmu generates a fresh GUID (uuid1) per build.
-Excluded from the bundle: ``__pycache__``, ``*.pyc``, editor/test caches and raw hydrodynamic caches
+Beside each FMU the build writes ``<modelName>_OspModelDescription.xml`` (OSP-IS variable groups,
+:mod:`orchestrator.osp`). Excluded from the bundle: ``__pycache__``, ``*.pyc``, editor/test caches and raw hydrodynamic caches
 (``fmus/hull/hydrodb/{cache,raw}/``); ``fmus/hull/data/`` is kept.
 """
 from __future__ import annotations
@@ -21,6 +22,7 @@ import os
 import shutil
 import sys
 import tempfile
+import warnings
 import zipfile
 from pathlib import Path
 from typing import Iterator, List, Optional
@@ -141,6 +143,7 @@ def build_script(script, out_dir, force: bool = False, package_dir: Path = FMUS_
     out = out_dir / f"{fmu_name(script)}.fmu"
     digest = source_hash(script, package_dir)
     if not force and out.is_file() and stored_hash(out) == digest:
+        _osp_description(out, rewrite=False)
         return out
     with tempfile.TemporaryDirectory(prefix="orch_build_") as tmp:
         staged = _stage_package(package_dir, Path(tmp))
@@ -150,7 +153,26 @@ def build_script(script, out_dir, force: bool = False, package_dir: Path = FMUS_
         except Exception as exc:  # noqa: BLE001 - pythonfmu raises anything the script raises
             raise BuildError(f"{script}: pythonfmu build failed: {type(exc).__name__}: {exc}") from exc
         _rewrite(raw, out, feedthrough, digest)
+    _osp_description(out, rewrite=True)
     return out
+
+
+def _osp_description(fmu: Path, rewrite: bool) -> None:
+    """``<modelName>_OspModelDescription.xml`` beside the FMU (OSP-IS variable groups, for
+    libcosim) via :func:`orchestrator.osp.write_osp_model_description`, when that module exists.
+    A failure there warns and never fails the build."""
+    try:
+        from . import osp
+    except ImportError:
+        return
+    try:
+        from .model import read_model
+        target = fmu.parent / osp.description_name(read_model(fmu))
+        newest = max(fmu.stat().st_mtime, Path(osp.__file__).stat().st_mtime)
+        if rewrite or not target.is_file() or target.stat().st_mtime < newest:
+            osp.write_osp_model_description(fmu)
+    except Exception as exc:  # noqa: BLE001 - an optional side file
+        warnings.warn(f"{fmu}: OSP model description not written: {type(exc).__name__}: {exc}")
 
 
 def fmu_script(name: str) -> Path:
