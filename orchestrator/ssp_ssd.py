@@ -5,7 +5,10 @@ What is written (every element with a literal prefix, see :mod:`orchestrator.ssp
 * one flat ``ssd:System`` with one ``ssd:Component`` per instance, ``source`` = ``resources/<fmu>``;
 * connectors: every variable used by a connection, typed (``<ssc:Real unit="m"/>`` etc.) from the
   FMU's modelDescription; the units are declared in ``ssd:Units`` with their SI base units;
-* connections with ``ssc:LinearTransformation`` when factor/offset differ from 1/0;
+* connections with ``ssc:LinearTransformation`` when factor/offset differ from 1/0, and
+  ``suppressUnitConversion="true"`` when the two connectors' units differ (e.g. ``N m`` and
+  ``N.m``, or a gain between dimensions): like our master, the importing tool must then pass the
+  value through the transformation only, without a unit conversion of its own;
 * parameters: per component ONE ``ssv:ParameterSet`` named :data:`PARAMETER_SET`, holding the
   component's final values (shared sets such as the sea state merged in, ``_deg`` keys already in
   radians). libcosim applies the first set of each component by default and Ecos applies sets by
@@ -86,6 +89,13 @@ def _bindings(comp_el: ET.Element, inst: str, values: Dict[str, object], ssv: bo
         sub(sub(binds, "ssd:ParameterBinding"), "ssd:ParameterValues").append(pset)
 
 
+def _same_unit(system: System, c) -> bool:
+    """Both ends declare the same unit text (else our master's no-conversion rule must be kept)."""
+    a = system.components[c.src].model.variables[c.src_var]
+    b = system.components[c.dst].model.variables[c.dst_var]
+    return a.type != "Real" or a.unit == b.unit
+
+
 def _units(root: ET.Element, models: Iterable[Tuple[ModelInfo, List[str]]]) -> None:
     units = sorted({m.variables[v].unit for m, names in models for v in names
                     if m.variables[v].type == "Real" and m.variables[v].unit})
@@ -127,7 +137,8 @@ def build_ssd(system: System, sources: Dict[str, str], ssv: bool = False,
         conns = sub(sys_el, "ssd:Connections")
         for c in system.connections:
             el = sub(conns, "ssd:Connection", startElement=c.src, startConnector=c.src_var,
-                     endElement=c.dst, endConnector=c.dst_var)
+                     endElement=c.dst, endConnector=c.dst_var,
+                     suppressUnitConversion=None if _same_unit(system, c) else "true")
             if (c.factor, c.offset) != (1.0, 0.0):
                 sub(el, "ssc:LinearTransformation", factor=fmt_real(c.factor), offset=fmt_real(c.offset))
     _units(root, [(system.components[i].model, n) for i, n in names.items()])

@@ -78,3 +78,16 @@ def test_running_the_exported_system_reproduces_the_wiring_file(exported, tmp_pa
     assert ra.dtype.names == rb.dtype.names and len(ra) == 11
     for name in ra.dtype.names:
         np.testing.assert_array_equal(rb[name], ra[name], err_msg=name)
+
+
+def test_connections_between_different_unit_spellings_suppress_unit_conversion(exported):
+    wiring, archive = exported
+    system = load_wiring(wiring)
+    with zipfile.ZipFile(archive) as z:
+        doc = etree.fromstring(z.read("SystemStructure.ssd"))
+    conns = doc.findall(".//{%s}Connection" % NS["ssd"])
+    assert len(conns) == len(system.connections)
+    for c, el in zip(system.connections, conns):
+        ua = system.components[c.src].model.variables[c.src_var].unit
+        ub = system.components[c.dst].model.variables[c.dst_var].unit
+        assert el.get("suppressUnitConversion") == (None if ua == ub else "true"), c.label
