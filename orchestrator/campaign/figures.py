@@ -53,8 +53,14 @@ def _grid(plt, n: int, title: str):
     return fig, list(axes.flat[:n])
 
 
+def _ticks(ax) -> None:
+    from matplotlib.ticker import MaxNLocator
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4), useOffset=False)
+
+
 def _save(plt, fig, path: Path) -> Path:
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -77,6 +83,7 @@ def plot_hist(plt, cols: Dict[str, np.ndarray], units: Dict[str, str], title: st
         ax.set_xlabel(f"{name} [{units[name]}]")
         ax.set_ylabel("runs")
         ax.set_title(f"n = {v.size}, mean {np.mean(v):.4g}, std {np.std(v):.3g}", fontsize=8)
+        _ticks(ax)
         ax.grid(alpha=0.3)
     return _save(plt, fig, path)
 
@@ -100,6 +107,8 @@ def plot_against(plt, key: str, raw: List[str], unit: str, cols: Dict[str, np.nd
         ax.set_ylabel(f"{name} [{units[name]}]")
         if labels is not None:
             ax.set_xticks(range(len(labels)), labels, rotation=30, fontsize=8)
+        else:
+            _ticks(ax)
         ax.grid(alpha=0.3)
     return _save(plt, fig, path)
 
