@@ -96,3 +96,20 @@ def test_check_and_info_commands(two_mass, fixture_fmus, capsys):
     assert main(["info", str(fixture_fmus["mass_a"])]) == 0
     out = capsys.readouterr().out
     assert "F_c" in out and " N " in out and "outputs without direct feedthrough: x1, v1" in out
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_integer_and_boolean_transfers(two_mass, fixture_fmus, tmp_path, algorithm):
+    path = two_mass()
+    doc = json.loads(path.read_text())
+    doc["components"]["d"] = {"fmu": str(fixture_fmus["discrete"]), "parameters": {"count0": 7}}
+    doc["connections"] += [{"from": "b.n_calls", "to": "d.count", "factor": 2, "offset": 1},
+                           {"from": "b.stretched", "to": "d.flag"}]
+    d = read_csv(run(write(path, doc), out_dir=tmp_path / "o", algorithm=algorithm).csv)
+    assert d["d.count_seen"][0] == 7
+    # d holds during step k what b output: at t_k+1 with Gauss-Seidel (d steps after b, order
+    # a, b, d), at t_k with Jacobi; Integer transformed 2 n + 1, Boolean as is
+    src = slice(1, None) if algorithm == "gauss-seidel" else slice(None, -1)
+    assert_allclose(d["d.count_seen"][1:], 2 * d["b.n_calls"][src] + 1, rtol=0, atol=0)
+    assert_allclose(d["d.flag_seen"][1:], d["b.stretched"][src], rtol=0, atol=0)
+    assert 0 < d["b.stretched"].sum() < len(d["time"])          # the flag really changes
