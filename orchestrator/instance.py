@@ -5,7 +5,8 @@ Per step and per FMU the master makes at most one set call and one get call per 
 are read straight into the master's signal buffer (a contiguous slice of a numpy array, no copy);
 inputs are gathered from it with ``numpy.take`` and the connection's factor/offset applied
 vectorized. The raw FMI functions are called through ctypes with the status checked here.
-Messages the FMU logs are captured in :attr:`Instance.messages` (last 200).
+Messages the FMU logs are captured in :attr:`Instance.messages` (last 200), through a callback
+struct of the instance's own (so two systems in one process never mix their messages).
 """
 from __future__ import annotations
 
@@ -35,36 +36,31 @@ _SMALL = 8
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
-#: instance name -> message deque; one callback struct for every instance, messages routed by
-#: instance name (unique within a system). fmpy's native logger proxy (which would format the
-#: variadic printf arguments) is NOT used: it keeps ONE target per process, which
-#: ``fmpy.simulate_fmu(logger=...)`` replaces by a callback that is garbage-collected afterwards,
-#: so any later log message through the proxy crashes the process (seen in the test suite). The
-#: message is thus the FMU's format string as is: complete for pythonfmu FMUs, which pass the
-#: text itself; printf-style FMUs show their format without the values.
-_SINKS: Dict[bytes, Deque[Tuple[str, str]]] = {}
-_CALLBACKS = None
+#: Callback structs of instances left allocated after fmi2Fatal: kept alive, since the FMU holds them.
+_KEEP_ALIVE: List[object] = []
 
 
-def _log(env, instance_name, status, category, message) -> None:
-    sink = _SINKS.get(instance_name or b"")
-    if sink is not None:
+def _callbacks(sink: Deque[Tuple[str, str]]):
+    """FMI callbacks whose logger appends (status, message) to ``sink`` (one struct per instance).
+
+    fmpy's native logger proxy (which would format printf-style arguments) is NOT used: it keeps
+    ONE target per process, which ``fmpy.simulate_fmu(logger=...)`` replaces by a callback that is
+    garbage-collected afterwards, so any later message through the proxy crashes the process
+    (seen in the test suite). The message is thus the FMU's format string as is: complete for
+    pythonfmu FMUs, which pass the text itself; printf-style FMUs show the format without values.
+    """
+    from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                           fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
+
+    def log(env, instance_name, status, category, message) -> None:
         text = message.decode("utf-8", errors="replace") if message else ""
         sink.append((STATUS[status] if 0 <= status < len(STATUS) else str(status), text))
 
-
-def _callbacks():
-    """The process-wide FMI callbacks (created once, never freed: FMUs keep pointers to them)."""
-    global _CALLBACKS
-    if _CALLBACKS is None:
-        from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
-                               fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(_log)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        _CALLBACKS = cb
-    return _CALLBACKS
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(log)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    return cb
 
 
 class Transfer:
@@ -87,7 +83,6 @@ class Transfer:
         self.direct = False  # True once Real outputs are read straight into the signal buffer
         self.contiguous = self.n > 0 and np.array_equal(self.slots, np.arange(self.slots[0], self.slots[0] + self.n))
 
-
     def bind(self, component) -> None:
         """Pre-bind the FMI call to the instance and buffers: ``call()`` returns the status."""
         self.call = functools.partial(self.func, component, self.vr, self.n, self.ptr)
@@ -105,13 +100,14 @@ class Instance:
                              modelIdentifier=model.model_identifier, instanceName=name)
         self.instantiated = False
         self.worst = 0  # worst FMI status returned so far
+        self._callbacks = None
         self.gets: List[Transfer] = []
         self.sets: List[Transfer] = []
 
     # ---- lifecycle ---------------------------------------------------------------------------
     def instantiate(self) -> None:
-        _SINKS[self.name.encode("utf-8")] = self.messages
-        self.fmu.instantiate(callbacks=_callbacks(), loggingOn=True)
+        self._callbacks = _callbacks(self.messages)  # referenced for the instance's lifetime
+        self.fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
         self.instantiated = True
         for tr in self.gets + self.sets:
             tr.bind(self.fmu.component)
@@ -137,6 +133,7 @@ class Instance:
             return problems
         self.instantiated = False
         if self.worst >= 4:
+            _KEEP_ALIVE.append(self._callbacks)
             return [f"{self.name}: fatal FMU state, instance not freed (FMI 2 allows no further call)"]
         calls = [] if self.worst >= 3 else [self.fmu.terminate]
         for call in calls + [self.fmu.freeInstance]:
