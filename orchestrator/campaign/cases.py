@@ -96,6 +96,16 @@ def target_keys(system: System, key: str, where: str, raw: Dict[str, Any]) -> Li
     return [f"{n}.{var}" for n in targets]
 
 
+def _no_overlap(keys: Dict[str, Sequence[str]], where: str) -> None:
+    """Two campaign entries must not set the same variable (one would silently win)."""
+    seen: Dict[str, str] = {}
+    for entry, targets in keys.items():
+        for t in targets:
+            if t in seen:
+                raise BadInput(f"{where}: {entry}: sets {t}, which {seen[t]} sets already")
+            seen[t] = entry
+
+
 def _overrides(mapping: Dict[str, Sequence[str]], values: Dict[str, Any]) -> Dict[str, Any]:
     return {t: values[k] for k, ts in mapping.items() for t in ts}
 
@@ -119,6 +129,8 @@ def expand(campaign: Campaign, system: System) -> List[Case]:
     fixed_keys = {k: target_keys(system, k, f"{where}: set.{k}", raw) for k in campaign.fixed}
     sweep_keys = {s.key: target_keys(system, s.key, f"{where}: parameters.{s.key}", raw)
                   for s in campaign.sweeps}
+    _no_overlap({**{f"set.{k}": v for k, v in fixed_keys.items()},
+                 **{f"parameters.{k}": v for k, v in sweep_keys.items()}}, where)
     fixed = _overrides(fixed_keys, campaign.fixed)
     rows = case_values(campaign)
     width = max(3, len(str(len(rows) - 1)))

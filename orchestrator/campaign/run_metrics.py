@@ -97,20 +97,20 @@ def _bracket(text: str) -> str:
 
 def compute_metrics(out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
     """``names`` -> value (None where undefined, e.g. no convergence) for the run in ``out_dir``."""
-    from ..results import read_csv
-    d = read_csv(Path(out_dir) / "results.csv")
-    if d["time"].size == 0:
-        return {n: None for n in names}
+    stats = {n: STAT.match(n) for n in names}
     scen: Dict[str, Optional[float]] = {}
-    if any(not STAT.match(n) for n in names):
+    if not all(stats.values()):
         from ..scenario_metrics import scenario_metrics
         scen = scenario_metrics(out_dir)
+    d: Dict[str, np.ndarray] = {}
+    if any(stats.values()):
+        from ..results import read_csv
+        d = read_csv(Path(out_dir) / "results.csv")
     out: Dict[str, Optional[float]] = {}
-    for name in names:
-        m = STAT.match(name)
-        if m:
+    for name, m in stats.items():
+        if m and d["time"].size:
             out[name] = float(_STATS[m.group(1)](np.asarray(d[f"{m.group(2)}.{m.group(3)}"], float)))
         else:
-            v = scen.get(name)
+            v = None if m else scen.get(name)
             out[name] = None if v is None else float(v)
     return out
