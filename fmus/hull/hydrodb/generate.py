@@ -96,10 +96,32 @@ def _hydrostatics(radius: float) -> dict:
             "waterplane_area": float(body.waterplane_area)}
 
 
+def _metadata(body, mesh, lid, radius: float) -> dict:
+    """Frame, reference point, phase, units, mesh and provenance of a run."""
+    import capytaine as cpt
+    radii = np.concatenate([mesh.faces_radiuses, lid.faces_radiuses])
+    return {
+        "frame": "body: x forward, y starboard, z down (SNAME); Capytaine z-up rotated 180 deg about x",
+        "reference_point": "o = centre of flotation at the calm waterline, (0, 0, 0) [m]",
+        "phase": "paper: wave a cos(w t + eps) at o -> F_j = |X_j| a cos(w t + eps + arg X_j)",
+        "heading": "chi = beta_wave - psi, direction of wave travel, clockwise from x; 0 = following",
+        "units": {"A": "kg, kg m, kg m^2", "B": "kg/s, kg m/s, kg m^2/s", "X": "N/m, N m/m",
+                  "omega": "rad/s", "chi": "rad", "C_hs": "N/m, N, N m"},
+        "rho": RHO_WATER, "g": G, "water_depth": "infinite",
+        "hull": {"length": LPP, "beam": BEAM, "draft": DRAFT},
+        "mesh": {"hull_panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces),
+                 "radius_requested": float(radius), "radius_max": float(radii.max()),
+                 "minimal_computable_wavelength": float(body.minimal_computable_wavelength)},
+        "capytaine_version": cpt.__version__,
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "command": " ".join(["python -m fmus.hull.hydrodb"] + sys.argv[1:]),
+        "symmetry": "computed beta_c 0..180 deg; chi in (0, pi) from X(-chi) = diag(1,-1,1,-1,1,-1) X(chi)",
+    }
+
+
 def compute(radius: float = DEFAULT_RADIUS, omega=None, heading_step_deg: float = HEADING_STEP_DEG,
             progress: bool = True) -> dict:
     """Run Capytaine and return the arrays of the database (body frame, paper phase)."""
-    import capytaine as cpt
     omega = omega_grid() if omega is None else np.asarray(omega, dtype=float)
     beta_c = np.radians(np.arange(0.0, 180.0 + 1e-9, heading_step_deg))
     body, mesh, lid = make_body(radius)
@@ -117,24 +139,7 @@ def compute(radius: float = DEFAULT_RADIUS, omega=None, heading_step_deg: float 
            "A_0": frames.matrix_to_body(a_lim[0]), "A_inf": frames.matrix_to_body(a_lim[1]),
            "chi": chi, "X_fk": parts["fk"], "X_diff": parts["diff"]}
     out.update(_hydrostatics(radius))
-    radii = np.concatenate([mesh.faces_radiuses, lid.faces_radiuses])
-    out["meta"] = {
-        "frame": "body: x forward, y starboard, z down (SNAME); Capytaine z-up rotated 180 deg about x",
-        "reference_point": "o = centre of flotation at the calm waterline, (0, 0, 0) [m]",
-        "phase": "paper: wave a cos(w t + eps) at o -> F_j = |X_j| a cos(w t + eps + arg X_j)",
-        "heading": "chi = beta_wave - psi, direction of wave travel, clockwise from x; 0 = following",
-        "units": {"A": "kg, kg m, kg m^2", "B": "kg/s, kg m/s, kg m^2/s", "X": "N/m, N m/m",
-                  "omega": "rad/s", "chi": "rad", "C_hs": "N/m, N, N m"},
-        "rho": RHO_WATER, "g": G, "water_depth": "infinite",
-        "hull": {"length": LPP, "beam": BEAM, "draft": DRAFT},
-        "mesh": {"hull_panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces),
-                 "radius_requested": float(radius), "radius_max": float(radii.max()),
-                 "minimal_computable_wavelength": float(body.minimal_computable_wavelength)},
-        "capytaine_version": cpt.__version__,
-        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-        "command": " ".join(["python -m fmus.hull.hydrodb"] + sys.argv[1:]),
-        "symmetry": "computed beta_c 0..180 deg; chi in (0, pi) from X(-chi) = diag(1,-1,1,-1,1,-1) X(chi)",
-    }
+    out["meta"] = _metadata(body, mesh, lid, radius)
     return out
 
 

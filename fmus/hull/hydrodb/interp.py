@@ -6,8 +6,9 @@ points, so no overshoot between points):
   (K(t) has a finite K(0), so w (A - A_inf) ~ -K(0) / w, i.e. A - A_inf ~ 1 / w^2);
 - B(w) = b2 / w^2 + b4 / w^4, the zero-speed asymptotic form (Greenhow 1986, quoted by Perez &
   Fossen 2008), continuous at W (b4 follows from b2 and B(W)), b2 fitted by least squares to the
-  last N_TAIL_FIT computed points; for diagonal entries b2 and B(W) are clipped at >= 0 so the
-  tail keeps B_kk >= 0 (then B(W) is matched only if it is >= 0).
+  last N_TAIL_FIT computed points, then clipped so that the tail decays monotonically from B(W)
+  to 0 without a sign change (0 <= b2 / (W^2 B(W)) <= 2); for diagonal entries a negative B(W)
+  (BEM noise) is replaced by 0, so B_kk >= 0 in the tail.
 
 Excitation (real and imaginary parts, linearly, in omega and in chi): the reference point o is
 the hull's centre of symmetry, so the transfer functions carry no linear phase drift and are
@@ -37,7 +38,11 @@ def damping_tail(omega: np.ndarray, B: np.ndarray, n_fit: int = N_TAIL_FIT):
     basis = 1.0 / w**2 - wn**2 / w**4                     # (n_fit,), zero at wn
     rest = B[-n_fit:] - bn * (wn**4 / w**4)[:, None, None]
     b2 = np.tensordot(basis, rest, axes=(0, 0)) / np.dot(basis, basis)
-    b2 = np.where(diag, np.maximum(b2, 0.0), b2)
+    # With x = (wn/w)^2 the tail is bn x^2 + (b2/wn^2)(x - x^2); it decays monotonically from bn
+    # to 0 without changing sign iff 0 <= b2 / (wn^2 bn) <= 2: clip the fitted ratio to that.
+    safe = np.where(bn != 0.0, bn, 1.0)
+    ratio = np.where(bn != 0.0, np.clip(b2 / (wn**2 * safe), 0.0, 2.0), 0.0)
+    b2 = ratio * wn**2 * bn
     b4 = (bn - b2 / wn**2) * wn**4
     return b2, b4
 

@@ -57,7 +57,8 @@ def plot_coefficients(db, out: Path) -> list:
     plt = _plt()
     w = np.linspace(0.0, 1.6 * db.omega[-1], 600)
     paths = []
-    for name, fun, pts in (("added_mass", db.added_mass, db.A), ("damping", db.damping, db.B)):
+    for name, sym, fun, pts in (("added_mass", "A", db.added_mass, db.A),
+                                ("damping", "B", db.damping, db.B)):
         fig, axes = plt.subplots(2, 4, figsize=(14, 6))
         vals = fun(w)
         for ax, (k, l) in zip(axes.flat, _entries()):
@@ -66,7 +67,7 @@ def plot_coefficients(db, out: Path) -> list:
             if name == "added_mass":
                 ax.axhline(db.A_inf[k, l], color="r", ls=":", label="A_inf")
             ax.axvline(db.omega[-1], color="0.6", ls="--")
-            ax.set_title(f"{name[0].upper()}_{k + 1}{l + 1}", fontsize=9)
+            ax.set_title(f"{sym}_{k + 1}{l + 1}", fontsize=9)
             ax.set_xlabel("w [rad/s]", fontsize=8)
             ax.grid(True)
         fig.suptitle(f"{name.replace('_', ' ')} (dots: BEM, line: interpolation and tail; "

@@ -5,7 +5,6 @@ B(w) = Re K(jw): the lowest-order form with every property of a zero-speed radia
 (Perez & Fossen 2008, Table 2): zero at s = 0, relative degree 1, B ~ 2a/w^2 at high frequency.
 """
 import numpy as np
-import pytest
 from numpy.testing import assert_allclose
 from scipy import integrate, linalg
 
