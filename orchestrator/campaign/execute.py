@@ -19,7 +19,7 @@ from typing import Any, Callable, Dict, Iterator, List, Optional
 
 from ..errors import BadInput
 from ..system import System
-from .worker import PreloadPlugin, Task, run_case
+from .worker import IgnoreInterruptPlugin, PreloadPlugin, Task, run_case
 
 
 @contextlib.contextmanager
@@ -42,6 +42,7 @@ def dask_client(workers: Optional[int] = None, scheduler: Optional[str] = None) 
         raise BadInput(f"--workers {n}: must be >= 1")
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        client.register_plugin(IgnoreInterruptPlugin())
         yield client
 
 

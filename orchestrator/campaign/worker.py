@@ -57,6 +57,20 @@ class PreloadPlugin(WorkerPlugin):  # type: ignore[misc,valid-type]
         self.thread = preload()
 
 
+class IgnoreInterruptPlugin(WorkerPlugin):  # type: ignore[misc,valid-type]
+    """For the workers of a local cluster only: Ctrl-C in the terminal reaches the whole process
+    group; the client alone handles it (cancels the runs and closes the cluster), so the worker
+    processes do not die with a KeyboardInterrupt trace each. Never used on an existing cluster,
+    where Ctrl-C in a worker's terminal must stop that worker."""
+
+    name = "shipfmu-local-ignore-sigint"
+
+    def setup(self, worker) -> None:
+        import signal
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 @dataclass(frozen=True)
 class Task:
     case_id: str
