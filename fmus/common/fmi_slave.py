@@ -10,6 +10,10 @@ Protocol every FMU follows (docs/interfaces.md):
 * ``exit_initialization_mode`` builds the model from parameters and computes all outputs at the
   start time from the parameters and the inputs set so far, so a master that exits
   initialization in dependency order sees consistent values.
+* In initialization mode, outputs read by the master already follow the parameters and inputs
+  set so far (FMI 2.0: initial values are computed from what was set). OSP libcosim and Ecos
+  propagate initial values this way, before ``exitInitializationMode``. The model is rebuilt
+  only when a parameter changed; ``start_state`` (optional hook) re-reads inputs.
 * ``do_step(t, h)`` advances internal state from ``t`` to ``t + h`` holding the inputs constant
   (zero-order hold) and leaves the outputs at ``t + h``.
 * Non-finite inputs or outputs make ``do_step`` fail with a logged reason (fmi2Error).
@@ -49,6 +53,10 @@ class ShipSlave(Fmi2Slave):
         self.time = 0.0
         self._t0 = 0.0
         self._step_index = 0
+        self._in_init = False
+        self._dirty_params = True
+        self._dirty_inputs = True
+        self._parameter_vrs: set = set()
 
     # ---- declaration -------------------------------------------------------------------------
     def declare(self, name: str, causality: str, start: Any, description: str) -> None:
@@ -76,7 +84,10 @@ class ShipSlave(Fmi2Slave):
             self._outputs.append(name)
         else:
             raise ValueError(f"unknown causality {causality!r} for {name}")
-        self.register_variable(cls(name, start=start, **kw))
+        var = cls(name, start=start, **kw)
+        self.register_variable(var)
+        if causality == "parameter":
+            self._parameter_vrs.add(var.value_reference)
 
     def parameter_values(self) -> Dict[str, Any]:
         return {n: getattr(self, n) for n in self._parameters}
@@ -88,6 +99,9 @@ class ShipSlave(Fmi2Slave):
     def setup_model(self) -> None:  # pragma: no cover - abstract
         """Build ``self.model`` from the parameters (raise ParameterError on bad values)."""
         raise NotImplementedError
+
+    def start_state(self) -> None:
+        """Optional: (re)initialize state that depends on the inputs at the start time."""
 
     def compute_outputs(self, t: float) -> None:  # pragma: no cover - abstract
         """Set every output attribute for time ``t`` from the state and current inputs."""
@@ -103,15 +117,68 @@ class ShipSlave(Fmi2Slave):
         self.time = self._t0
         self._step_index = 0
 
-    def exit_initialization_mode(self):
-        try:
+    def enter_initialization_mode(self):
+        self._in_init = True
+
+    def _initialize(self) -> None:
+        """Build the model if a parameter changed, then the start state and outputs at t0."""
+        if self._dirty_params or self.model is None:
             self.setup_model()
-            self._check_inputs()
-            self.compute_outputs(self._t0)
+            self._dirty_params = False
+        self.start_state()
+        self._check_inputs()
+        self.compute_outputs(self._t0)
+        self._dirty_inputs = False
+
+    def _refresh_in_init(self) -> None:
+        if self._in_init and (self._dirty_params or self._dirty_inputs):
+            try:
+                self._initialize()
+            except Exception:  # noqa: BLE001 - not all values set yet; exit_initialization_mode reports
+                self._dirty_params = True
+
+    def exit_initialization_mode(self):
+        self._in_init = False
+        try:
+            self._initialize()
             self._check_outputs(self._t0)
         except Exception as exc:  # noqa: BLE001 - reported through the FMI logger
             self._fail(exc, "initialization")
             raise
+
+    # ---- value access: outputs follow what was set while in initialization mode ---------------
+    def _mark(self, vrs) -> None:
+        if any(vr in self._parameter_vrs for vr in vrs):
+            self._dirty_params = True
+        self._dirty_inputs = True
+
+    def get_real(self, vrs):
+        self._refresh_in_init()
+        return super().get_real(vrs)
+
+    def get_integer(self, vrs):
+        self._refresh_in_init()
+        return super().get_integer(vrs)
+
+    def get_boolean(self, vrs):
+        self._refresh_in_init()
+        return super().get_boolean(vrs)
+
+    def set_real(self, vrs, values):
+        super().set_real(vrs, values)
+        self._mark(vrs)
+
+    def set_integer(self, vrs, values):
+        super().set_integer(vrs, values)
+        self._mark(vrs)
+
+    def set_boolean(self, vrs, values):
+        super().set_boolean(vrs, values)
+        self._mark(vrs)
+
+    def set_string(self, vrs, values):
+        super().set_string(vrs, values)
+        self._mark(vrs)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         try:

@@ -107,8 +107,11 @@ class Controller(ShipSlave):
 
     def setup_model(self) -> None:
         self.model = ControllerCore(self._params())
-        self.model.reset(*self._pose_nu())
         self._checked_h = None
+
+    def start_state(self) -> None:
+        """The integral states start at the measured pose (paper: e(0) = (1, -1, 0) m, m, rad)."""
+        self.model.reset(*self._pose_nu())
 
     def advance(self, t: float, h: float) -> None:
         if h != self._checked_h:

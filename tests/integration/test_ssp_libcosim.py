@@ -84,8 +84,6 @@ def test_ssd_without_a_step_is_refused_before_libcosim_segfaults(fixture_wiring,
         run_libcosim_subprocess(folder, tmp_path / "x.csv", 0.1, FIXTURE_VARS)
 
 
-@pytest.mark.xfail(strict=True, reason="ShipSlave FMUs return start values in initialization mode; "
-                   "libcosim's initial-value propagation reads them (see module docstring)")
 def test_plain_fixture_builds_agree_with_libcosim(tmp_path):
     wiring = two_mass_wiring(tmp_path / "plain", init_aware=False)
     assert crosscheck(wiring, tmp_path / "cc", variables=FIXTURE_VARS).ok(1e-9)
@@ -136,8 +134,6 @@ def test_full_track_agrees_with_libcosim(tmp_path, scenario):
     _assert_ship_agrees(_ship_check(scenario, tmp_path, init_aware=True, stop=100.0), 2000)
 
 
-@pytest.mark.xfail(strict=True, reason="ShipSlave FMUs return start values in initialization mode: "
-                   "libcosim's first step sees no actuator force (see module docstring)")
 def test_track_3dof_plain_builds_agree_with_libcosim(tmp_path):
     assert _ship_check("track_3dof.json", tmp_path, init_aware=False, stop=1.0).ok(1e-9)
 
