@@ -27,7 +27,8 @@ from __future__ import annotations
 
 import math
 import traceback
-from typing import Any, Dict, List
+from operator import attrgetter
+from typing import Any, Callable, Dict, List, Sequence, Tuple
 
 from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial
 from pythonfmu.enums import Fmi2Status
@@ -57,6 +58,10 @@ class ShipSlave(Fmi2Slave):
         self._dirty_params = True
         self._dirty_inputs = True
         self._parameter_vrs: set = set()
+        self._real_attr: Dict[int, str] = {}          # vr -> attribute of a declared Real
+        self._real_getters: Dict[Tuple[int, ...], Callable] = {}
+        self._real_in: List[str] = []
+        self._real_out: List[str] = []
 
     # ---- declaration -------------------------------------------------------------------------
     def declare(self, name: str, causality: str, start: Any, description: str) -> None:
@@ -88,6 +93,12 @@ class ShipSlave(Fmi2Slave):
         self.register_variable(var)
         if causality == "parameter":
             self._parameter_vrs.add(var.value_reference)
+        if cls is Real:
+            self._real_attr[var.value_reference] = name
+            if causality == "input":
+                self._real_in.append(name)
+            elif causality == "output":
+                self._real_out.append(name)
 
     def parameter_values(self) -> Dict[str, Any]:
         return {n: getattr(self, n) for n in self._parameters}
@@ -154,7 +165,15 @@ class ShipSlave(Fmi2Slave):
 
     def get_real(self, vrs):
         self._refresh_in_init()
-        return super().get_real(vrs)
+        key = tuple(vrs)
+        getter = self._real_getters.get(key)
+        if getter is None:
+            names = [self._real_attr.get(vr) for vr in key]
+            getter = _tuple_getter(names) if None not in names else False
+            self._real_getters[key] = getter
+        if getter is False:            # not all declared Reals: pythonfmu's checks and errors
+            return super().get_real(vrs)
+        return [float(v) for v in getter(self)]
 
     def get_integer(self, vrs):
         self._refresh_in_init()
@@ -195,18 +214,40 @@ class ShipSlave(Fmi2Slave):
 
     # ---- guards -------------------------------------------------------------------------------
     def _check_inputs(self) -> None:
-        for n in self._inputs:
-            v = getattr(self, n)
-            if isinstance(v, float) and not math.isfinite(v):
-                raise ValueError(f"input {n} = {v!r} is not finite")
+        bad = _first_non_finite(self, self._real_in)
+        if bad is not None:
+            raise ValueError(f"input {bad} = {getattr(self, bad)!r} is not finite")
 
     def _check_outputs(self, t: float) -> None:
-        for n in self._outputs:
-            v = getattr(self, n)
-            if isinstance(v, float) and not math.isfinite(v):
-                raise FloatingPointError(f"output {n} = {v!r} is not finite at t={t:g} (state diverged)")
+        bad = _first_non_finite(self, self._real_out)
+        if bad is not None:
+            raise FloatingPointError(f"output {bad} = {getattr(self, bad)!r} is not finite at t={t:g} "
+                                     "(state diverged)")
 
     def _fail(self, exc: Exception, where: str) -> None:
         msg = f"{self.instance_name} ({type(self).__name__}) {where}: {exc}"
         self.log(msg, Fmi2Status.error)
         self.log(traceback.format_exc(), Fmi2Status.ok, category="logAll")
+
+
+def _tuple_getter(names: Sequence[str]) -> Callable:
+    """``obj -> tuple`` of the attributes ``names`` (attrgetter returns a scalar for one name)."""
+    if len(names) == 1:
+        name = names[0]
+        return lambda obj: (getattr(obj, name),)
+    return attrgetter(*names) if names else (lambda obj: ())
+
+
+def _first_non_finite(obj, names: Sequence[str]):
+    """The first of ``names`` whose value is NaN or infinite, or None. The sum of finite floats
+    is finite (short of overflow past 1e308, which is a divergence too), so the common case
+    costs one C-level getter and one sum."""
+    if not names:
+        return None
+    values = (getattr(obj, names[0]),) if len(names) == 1 else attrgetter(*names)(obj)
+    if math.isfinite(sum(values)):
+        return None
+    for n, v in zip(names, values):
+        if not math.isfinite(v):
+            return n
+    return names[0]
