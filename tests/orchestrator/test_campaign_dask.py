@@ -7,18 +7,17 @@ import csv
 import json
 import shutil
 
+import distributed  # the [test] extra installs dask[distributed]: a missing install must fail here
 import pytest
 from numpy.testing import assert_allclose
 
-distributed = pytest.importorskip("distributed")
-
-from orchestrator.campaign import run_campaign  # noqa: E402
-from orchestrator.campaign.cases import expand  # noqa: E402
-from orchestrator.campaign.run_metrics import compute_metrics  # noqa: E402
-from orchestrator.campaign.spec import load_campaign  # noqa: E402
-from orchestrator.cli import main as cli_main  # noqa: E402
-from orchestrator.runner import run  # noqa: E402
-from orchestrator.wiring import load_wiring  # noqa: E402
+from orchestrator.campaign import run_campaign
+from orchestrator.campaign.cases import expand
+from orchestrator.campaign.run_metrics import compute_metrics
+from orchestrator.campaign.spec import load_campaign
+from orchestrator.cli import main as cli_main
+from orchestrator.runner import run
+from orchestrator.wiring import load_wiring
 
 METRICS = ["final(a.x1)", "maxabs(b.F_c)", "rms(b.x2)", "min(a.v1)"]
 
@@ -75,6 +74,19 @@ def test_four_runs_on_two_workers_equal_serial_runs(tmp_path, wiring, cluster):
     assert sorted(p.name for p in res.plots) == ["metrics_hist.png", "metrics_vs_a.k1.png",
                                                   "metrics_vs_b.kc.png"]
     assert all(p.stat().st_size > 10_000 for p in res.plots)
+
+
+def _preloaded(dask_worker):
+    import sys
+    threads = [p.thread for p in dask_worker.plugins.values() if hasattr(p, "thread")]
+    return threads, "scipy.interpolate" in sys.modules
+
+
+def test_workers_load_native_libraries_in_their_main_thread(tmp_path, wiring, cluster):
+    run_campaign(campaign(tmp_path, wiring, parameters={"a.k1": [1.0]}), tmp_path / "out",
+                 client=cluster[1], plots=False)
+    found = cluster[1].run(_preloaded)
+    assert len(found) == 2 and all(v == (["MainThread"], True) for v in found.values()), found
 
 
 def test_failing_case_is_recorded_and_the_others_finish(tmp_path, wiring, cluster):
