@@ -3,8 +3,9 @@
 Ecos runs in a subprocess (orchestrator.ssp_ecos). Ecos advances its clock by adding h each step
 (its time after 100 steps differs from 100 h by ~1e-14 s), so agreement is not bit-exact in
 general; measured: 0 on the fixtures, 2.5e-15 of the signal on track_3dof over 5 s. Bounds: 1e-12
-on the fixtures, the issue's 1e-9 on the ship. FMUs are the init-aware builds (see
-test_ssp_libcosim.py for why).
+on the fixtures, the issue's 1e-9 on the ship. FMUs are the plain builds (the fixtures via
+build_script, the ship via ensure_built): like libcosim, Ecos propagates initial values by reading
+outputs in initialization mode, which ShipSlave computes from the values set so far.
 """
 import subprocess
 import sys
@@ -22,7 +23,7 @@ except Exception as exc:  # noqa: BLE001 - ImportError, or OSError from the C li
 from orchestrator.runner import run  # noqa: E402
 from orchestrator.ssp_crosscheck import read_csv  # noqa: E402
 from orchestrator.ssp_export import export_ssp  # noqa: E402
-from orchestrator.ssp_fixtures import init_aware_wiring, two_mass_wiring  # noqa: E402
+from orchestrator.ssp_fixtures import two_mass_wiring  # noqa: E402
 from orchestrator.ssp_import import load_ssp  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -47,7 +48,7 @@ def _ecos_vs_ours(wiring: Path, tmp_path: Path, variables, stop: float, bound: f
 
 
 def test_fixture_system_agrees_with_ecos(tmp_path):
-    wiring = two_mass_wiring(tmp_path / "w", init_aware=True)
+    wiring = two_mass_wiring(tmp_path / "w")
     _ecos_vs_ours(wiring, tmp_path, ("a.x1", "b.x2", "b.F_c"), 5.0, 1e-12)
 
 
@@ -56,5 +57,4 @@ def test_track_3dof_agrees_with_ecos(tmp_path):
                if not (REPO / "fmus" / n / f"{n}_fmu.py").is_file()]
     if missing:
         pytest.skip(f"FMU scripts not written yet: {', '.join(missing)}")
-    wiring = init_aware_wiring(REPO / "ssp" / "track_3dof.json", tmp_path / "w")
-    _ecos_vs_ours(wiring, tmp_path, ("hull.x", "hull.y", "hull.psi"), 5.0, 1e-9)
+    _ecos_vs_ours(REPO / "ssp" / "track_3dof.json", tmp_path, ("hull.x", "hull.y", "hull.psi"), 5.0, 1e-9)

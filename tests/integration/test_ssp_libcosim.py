@@ -10,13 +10,12 @@ gives ~1e-15 of the signal after 100-500 steps (measured: 1.7e-15 on the fixture
 track_3dof over 5 s). The fixture bound 1e-12 leaves three decades for the accumulation; the ship
 bound is the issue's 1e-9 relative to the signal's size.
 
-FMUs built from the ShipSlave base class as it is return their *start values* when read in
-initialization mode; libcosim propagates initial values by exactly such reads, our master by
-exiting initialization in dependency order, so the two start the first step from different inputs
-(on track_3dof the actuators give no force during libcosim's first step). The cross-checks use
-FMUs built with orchestrator.ssp_fixtures.INIT_AWARE_PATCH (outputs computed when read in
-initialization mode, FMI 2.0 semantics); the xfail(strict) tests record the gap of the plain
-builds and will XPASS - and must be un-marked - once ShipSlave behaves like the patch.
+Initialization: libcosim propagates initial values by reading outputs in initialization mode, our
+master by exiting initialization in dependency order. Both start the first step from the same
+inputs because ShipSlave computes the outputs read in initialization mode from the parameters and
+inputs set so far (FMI 2.0 semantics). The cross-checks therefore use the plain builds: the
+fixtures via orchestrator.ssp_fixtures (build_script), the ship straight from the wiring files in
+ssp/ (FMUs built by orchestrator.build.ensure_built).
 """
 import json
 import subprocess
@@ -31,7 +30,7 @@ pytest.importorskip("libcosimpy", reason="libcosimpy is not installed (pip insta
 from orchestrator.errors import SimulationFailed  # noqa: E402
 from orchestrator.ssp_crosscheck import crosscheck, read_csv, run_libcosim_subprocess  # noqa: E402
 from orchestrator.ssp_export import export_ssp  # noqa: E402
-from orchestrator.ssp_fixtures import init_aware_wiring, two_mass_wiring  # noqa: E402
+from orchestrator.ssp_fixtures import two_mass_wiring  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE_VARS = ("a.x1", "a.v1", "b.x2", "b.F_c")
@@ -45,7 +44,7 @@ def _ship_scripts_missing():
 
 @pytest.fixture(scope="module")
 def fixture_wiring(tmp_path_factory):
-    return two_mass_wiring(tmp_path_factory.mktemp("lc_two_mass"), init_aware=True)
+    return two_mass_wiring(tmp_path_factory.mktemp("lc_two_mass"))
 
 
 def test_fixture_system_agrees_with_libcosim(fixture_wiring, tmp_path):
@@ -85,19 +84,16 @@ def test_ssd_without_a_step_is_refused_before_libcosim_segfaults(fixture_wiring,
 
 
 def test_plain_fixture_builds_agree_with_libcosim(tmp_path):
-    wiring = two_mass_wiring(tmp_path / "plain", init_aware=False)
+    wiring = two_mass_wiring(tmp_path / "plain")
     assert crosscheck(wiring, tmp_path / "cc", variables=FIXTURE_VARS).ok(1e-9)
 
 
 # ---- the ship (short track scenarios) -------------------------------------------------------------
-def _ship_check(scenario: str, tmp_path, init_aware: bool, stop: float = 5.0):
+def _ship_check(scenario: str, tmp_path, stop: float = 5.0):
     missing = _ship_scripts_missing()
     if missing:
         pytest.skip(f"FMU scripts not written yet: {', '.join(missing)}")
-    wiring = REPO / "ssp" / scenario
-    if init_aware:
-        wiring = init_aware_wiring(wiring, tmp_path / "fmus")
-    return crosscheck(wiring, tmp_path / "cc", stop_time=stop, variables=SHIP_VARS)
+    return crosscheck(REPO / "ssp" / scenario, tmp_path / "cc", stop_time=stop, variables=SHIP_VARS)
 
 
 def _assert_ship_agrees(check, n_steps):
@@ -111,16 +107,17 @@ def _assert_ship_agrees(check, n_steps):
 @pytest.mark.parametrize("scenario", ["track_3dof.json", "track.json"])
 def test_short_track_agrees_with_libcosim(tmp_path, scenario):
     # CI version: the first 5 s (100 steps), which include the initial convergence of the SMC
-    _assert_ship_agrees(_ship_check(scenario, tmp_path, init_aware=True, stop=5.0), 100)
+    _assert_ship_agrees(_ship_check(scenario, tmp_path, stop=5.0), 100)
 
 
 def test_turning_circle_with_an_early_rudder_step_agrees_with_libcosim(tmp_path):
     # the scenario's rudder step is at 100 s; moved to 1 s so that 10 s cover the start of the turn
     if _ship_scripts_missing():
         pytest.skip("FMU scripts not written yet")
-    wiring = init_aware_wiring(REPO / "ssp" / "turning_circle.json", tmp_path / "fmus")
-    doc = json.loads(wiring.read_text())
+    # all FMUs of the wiring file are built names (resolved by ensure_built), so a copy works anywhere
+    doc = json.loads((REPO / "ssp" / "turning_circle.json").read_text())
     doc["components"]["controller"]["parameters"]["t_turn"] = 1.0
+    wiring = tmp_path / "turning_circle.json"
     wiring.write_text(json.dumps(doc))
     check = crosscheck(wiring, tmp_path / "cc", stop_time=10.0, variables=SHIP_VARS)
     assert np.max(np.abs(check.ours["hull.psi"])) > 1e-3  # the ship does turn
@@ -131,11 +128,11 @@ def test_turning_circle_with_an_early_rudder_step_agrees_with_libcosim(tmp_path)
 @pytest.mark.parametrize("scenario", ["track_3dof.json", "track.json"])
 def test_full_track_agrees_with_libcosim(tmp_path, scenario):
     # the whole 100 s scenario (measured: 10-20 s each; x, y within 2e-13, psi within 2e-11 of max |psi|)
-    _assert_ship_agrees(_ship_check(scenario, tmp_path, init_aware=True, stop=100.0), 2000)
+    _assert_ship_agrees(_ship_check(scenario, tmp_path, stop=100.0), 2000)
 
 
 def test_track_3dof_plain_builds_agree_with_libcosim(tmp_path):
-    assert _ship_check("track_3dof.json", tmp_path, init_aware=False, stop=1.0).ok(1e-9)
+    assert _ship_check("track_3dof.json", tmp_path, stop=1.0).ok(1e-9)
 
 
 def test_crosscheck_command_exit_codes(fixture_wiring, tmp_path):

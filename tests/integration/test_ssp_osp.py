@@ -16,7 +16,7 @@ from orchestrator.model import read_model
 from orchestrator.osp import NS_MD, NS_SS, group_connections, variable_groups, write_osp_model_description
 from orchestrator.ssp_crosscheck import read_csv, run_libcosim_subprocess
 from orchestrator.ssp_export import export_ssp
-from orchestrator.ssp_fixtures import init_aware_wiring, two_mass_wiring
+from orchestrator.ssp_fixtures import two_mass_wiring
 from orchestrator.wiring import load_wiring
 
 REPO = Path(__file__).resolve().parents[2]
@@ -95,7 +95,7 @@ def _osp_vs_ssp(folder: Path, tmp_path: Path, variables, stop: float):
 
 def test_libcosim_runs_the_osp_system_structure_of_the_fixtures(tmp_path):
     pytest.importorskip("libcosimpy")
-    wiring = two_mass_wiring(tmp_path / "w", init_aware=True)
+    wiring = two_mass_wiring(tmp_path / "w")
     folder = export_ssp(wiring, tmp_path / "sys", osp=True)
     root = _osp_vs_ssp(folder, tmp_path, ("a.x1", "b.x2", "a.F_c"), 1.0)
     lt = root.find(f"{{{NS_SS}}}Functions/{{{NS_SS}}}LinearTransformation")
@@ -106,8 +106,7 @@ def test_libcosim_runs_the_osp_system_structure_of_track_3dof(tmp_path):
     pytest.importorskip("libcosimpy")
     for name in ("hull", "environment", "propulsion", "controller"):
         _built(name)
-    wiring = init_aware_wiring(REPO / "ssp" / "track_3dof.json", tmp_path / "w")
-    folder = export_ssp(wiring, tmp_path / "sys", osp=True)
+    folder = export_ssp(REPO / "ssp" / "track_3dof.json", tmp_path / "sys", osp=True)
     assert (folder / "resources" / "Hull_OspModelDescription.xml").is_file()
     root = _osp_vs_ssp(folder, tmp_path, ("hull.x", "hull.y", "hull.psi", "hull.X_act", "hull.N_env"), 1.0)
     assert len(root.findall(f".//{{{NS_SS}}}VariableGroupConnection")) == 4

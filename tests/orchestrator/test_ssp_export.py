@@ -21,7 +21,7 @@ P = {k: v for k, v in NS.items()}
 
 @pytest.fixture(scope="module")
 def wiring(tmp_path_factory):
-    return two_mass_wiring(tmp_path_factory.mktemp("two_mass"), init_aware=False)
+    return two_mass_wiring(tmp_path_factory.mktemp("two_mass"))
 
 
 @pytest.fixture(scope="module")

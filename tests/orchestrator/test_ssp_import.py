@@ -21,7 +21,7 @@ REPO = Path(__file__).resolve().parents[2]
 
 @pytest.fixture(scope="module")
 def wiring(tmp_path_factory):
-    return two_mass_wiring(tmp_path_factory.mktemp("two_mass_import"), init_aware=False)
+    return two_mass_wiring(tmp_path_factory.mktemp("two_mass_import"))
 
 
 @pytest.fixture(scope="module")
