@@ -49,7 +49,7 @@ ROWS: List[Row] = [
         "within 15 % of 340.6 m", lambda v: abs(v - 340.6) <= 0.15 * 340.6,
         "the paper gives no rudder area, section or propeller data; ours are chosen in docs/propulsion.md "
         "(AR 6 rudder, stall-limited lift), so the turn rate differs; D_T is pinned in tests/scenarios."),
-    Row("turning_circle", "non-dimensional D_T' = D_T |delta| / (35 Lpp) [-]", "2.43", _m("turning_circle", "DT_prime"),
+    Row("turning_circle", "non-dimensional D_T' = D_T abs(delta) / (35 Lpp) [-]", "2.43", _m("turning_circle", "DT_prime"),
         "{:.2f}", "within 15 % of 2.43", lambda v: abs(v - 2.43) <= 0.15 * 2.43,
         "follows D_T (same normalization, delta = 25 deg)."),
     Row("turning_circle", "lateral drift L_D [m]", "4.5", _m("turning_circle", "lateral_drift"), "{:.2f}",
@@ -61,20 +61,30 @@ ROWS: List[Row] = [
         lambda v: 2.25 <= v <= 9.0,
         "wind (30 m/s) and current (1 m/s) push the whole circle downstream; our current and wind loads "
         "use public substitutes for the OCIMF/Isherwood data of the paper (docs/environment.md)."),
-    Row("track_3dof", "convergence time [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
+    Row("track_3dof", "time to reach the boundary layers [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
         "<= 3 s", lambda v: v <= 3.0, "lambda_i and eta_i are not given in the paper; ours are in docs/controller.md."),
-    Row("track_3dof", "max |e_psi| after convergence [rad]", "< 0.01 (boundary layer)", _m("track_3dof", "max_e_psi"),
-        "{:.2e}", "<= 0.01", lambda v: v <= 0.01, ""),
-    Row("track_3dof", "max |e_y| after convergence [m]", "< 0.1 (boundary layer)", _m("track_3dof", "max_e_y"),
+    Row("track_3dof", "time until the errors are inside 0.1 m / 0.01 rad [s]", "about 2",
+        _m("track_3dof", "t_errors_inside"), "{:.2f}", "<= 3 s", lambda v: v <= 3.0,
+        "on the sliding surface the error decays as exp(-lambda t) with lambda = 2 1/s (our calibration), "
+        "so 1 m takes a further 1.2 s to fall below 0.1 m after the layers are reached; the rudder also "
+        "stalls at low speed in the first second, which slows sway."),
+    Row("track_3dof", "max abs(e_psi) from 10 s on [rad]", "< 0.01 (boundary layer)",
+        _m("track_3dof", "max_e_psi_late"), "{:.2e}", "<= 0.01", lambda v: v <= 0.01, ""),
+    Row("track_3dof", "max abs(e_y) from 10 s on [m]", "< 0.1 (boundary layer)", _m("track_3dof", "max_e_y_late"),
         "{:.3f}", "<= 0.1", lambda v: v <= 0.1, ""),
+    Row("track_3dof", "max abs(e_x) from 10 s on [m]", "grows only while the torque is limited",
+        _m("track_3dof", "max_e_x_late"), "{:.3f}", "<= 0.5 (bounded excursions)", lambda v: v <= 0.5,
+        "see surge_error_thrust_torque.png: the excursions coincide with the shaded torque-limited periods."),
     Row("track_3dof", "fraction of time torque-limited [-]", "brief periods in the constant-speed leg",
         _m("track_3dof", "torque_saturated_fraction"), "{:.3f}", "> 0 and < 0.5", lambda v: 0.0 < v < 0.5,
         "T_max is calibrated (docs/propulsion.md) so that it binds at the wave-induced thrust peaks; a different "
         "sea realization or speed profile changes how often."),
-    Row("track", "convergence time [s]", "about 2 (similar to 3-DOF)", _m("track", "t_converge"), "{:.2f}",
-        "<= 3 s", lambda v: v <= 3.0, ""),
-    Row("track", "max |e_psi| after convergence [rad]", "within 0.01", _m("track", "max_e_psi"), "{:.2e}",
+    Row("track", "time to reach the boundary layers [s]", "about 2 (similar to 3-DOF)", _m("track", "t_converge"),
+        "{:.2f}", "<= 3 s", lambda v: v <= 3.0, "as for the 3-DOF hull, plus the wave loads on the 6-DOF hull."),
+    Row("track", "max abs(e_psi) from 10 s on [rad]", "within 0.01", _m("track", "max_e_psi_late"), "{:.2e}",
         "<= 0.01", lambda v: v <= 0.01, ""),
+    Row("track", "max abs(e_y) from 10 s on [m]", "within the boundary layer", _m("track", "max_e_y_late"),
+        "{:.3f}", "<= 0.1", lambda v: v <= 0.1, ""),
     Row("track", "fraction of time torque-limited [-]", "more than in 3-DOF", _m("track", "torque_saturated_fraction"),
         "{:.3f}", ">= the 3-DOF fraction", lambda v: True, ""),
     Row("track", "RMS roll / RMS pitch [-]", "about 0.1 (one order below)", _ratio("track", "rms_phi", "rms_theta"),
@@ -107,6 +117,23 @@ def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
             metrics[name] = {"status": res.status, "message": res.message}
             continue
         metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=res.wall_time, rtf=res.rtf)
+    return metrics
+
+
+def existing_metrics(out: Path) -> Dict[str, Dict]:
+    """Metrics of runs already in ``out/<scenario>/`` (``report --reuse``)."""
+    from orchestrator.results import read_run
+    metrics: Dict[str, Dict] = {}
+    for name in SCENARIOS:
+        if not (out / name / "run.json").exists():
+            metrics[name] = {"status": "missing", "message": f"no run in {out / name}"}
+            continue
+        run = read_run(out / name)
+        if run.get("status") != "ok":
+            metrics[name] = {"status": run.get("status"), "message": run.get("message", "")}
+            continue
+        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=run["wall_time_s"],
+                             rtf=run["rtf"])
     return metrics
 
 
@@ -143,12 +170,14 @@ def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
 def add_arguments(parser) -> None:
     parser.add_argument("--out", default="results/report", help="output folder (default results/report)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    parser.add_argument("--reuse", action="store_true",
+                        help="do not rerun: rebuild the report from the runs already in --out")
 
 
 def main(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    metrics = run_scenarios(out, quiet=args.quiet)
+    metrics = existing_metrics(out) if args.reuse else run_scenarios(out, quiet=args.quiet)
     path = write_report(out, metrics)
     print(path)
     print(table(metrics))

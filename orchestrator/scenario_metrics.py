@@ -5,10 +5,12 @@ dict of numbers (None where undefined):
 
 * turning circle (controller mode "turning_circle"): advance, transfer, tactical_diameter,
   DT_prime, lateral_drift, steady_diameter, plus the approach speed ``u_approach`` [m/s];
-* track keeping: t_converge = the later of (a) the first time after which |e_y| <= Phi_2 and
-  |e_psi| <= Phi_3 hold to the end and (b) the first time |e_x| <= Phi_1 (the surge error may leave
-  its band later, while the torque is limited: paper Figure 10); rms_e_* / max_e_* for x, y, psi
-  after (a); torque_saturated_fraction;
+* track keeping: t_converge = the time the controller reaches its boundary layers: the later of
+  (a) the first time after which |s_2| <= Phi_2 and |s_3| <= Phi_3 hold to the end and (b) the first
+  time |s_1| <= Phi_1 (surge may leave its layer later, while the torque is limited: paper
+  Figure 10); t_errors_inside = the same with the errors e_y, e_psi, e_x against the layers' widths
+  (0.1 m, 0.01 rad, 0.1 m); rms_e_* / max_e_* for x, y, psi after the errors are inside;
+  max_e_*_late: the largest error from 10 s on (well after convergence); torque_saturated_fraction;
 * 6-DOF runs also rms_z, rms_phi, rms_theta (after the first 10 s transient) [m, rad].
 """
 from __future__ import annotations
@@ -33,16 +35,29 @@ def _turning(d, ctrl) -> Dict[str, Optional[float]]:
     return m
 
 
+def _first_inside(t, e, band) -> Optional[float]:
+    idx = np.flatnonzero(np.abs(e) <= band)
+    return float(t[idx[0]]) if idx.size else None
+
+
+def _later(a, b) -> Optional[float]:
+    return None if a is None or b is None else max(a, b)
+
+
 def _tracking(d, ctrl) -> Dict[str, Optional[float]]:
+    t = d["time"]
     phi = [float(ctrl.get(f"Phi_{i + 1}", DEFAULT_PHI[i])) for i in range(3)]
     errors = {"x": d["controller.e_x"], "y": d["controller.e_y"], "psi": d["controller.e_psi"]}
-    sat = d.get("propulsion.sat_torque")
-    m = tracking_metrics(d["time"], errors, {"y": phi[1], "psi": phi[2]}, sat)
-    inside_x = np.nonzero(np.abs(errors["x"]) <= phi[0])[0]
-    t_x = float(d["time"][inside_x[0]]) if inside_x.size else None
-    m["t_x_inside"] = t_x
-    if m["t_converge"] is not None and t_x is not None:
-        m["t_converge"] = max(m["t_converge"], t_x)
+    # error statistics after the errors themselves are inside the layers' widths for good
+    m = tracking_metrics(t, errors, {"y": phi[1], "psi": phi[2]}, d.get("propulsion.sat_torque"))
+    m["t_errors_inside"] = _later(m.pop("t_converge"), _first_inside(t, errors["x"], phi[0]))
+    # the controller's convergence: its sliding variables reach their boundary layers
+    s = {"s2": d["controller.s_2"], "s3": d["controller.s_3"]}
+    t_s = tracking_metrics(t, s, {"s2": phi[1], "s3": phi[2]})["t_converge"]
+    m["t_converge"] = _later(t_s, _first_inside(t, d["controller.s_1"], phi[0]))
+    late = t >= t[0] + TRANSIENT
+    for axis, e in errors.items():
+        m[f"max_e_{axis}_late"] = float(np.max(np.abs(e[late]))) if late.any() else None
     return m
 
 
