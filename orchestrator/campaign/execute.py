@@ -58,12 +58,21 @@ def _bar(total: int, done: int, enabled: bool):
                 file=sys.stderr, dynamic_ncols=True)
 
 
+def _wait_for_workers(client: Any) -> None:
+    if not client.scheduler_info().get("workers"):
+        address = getattr(client.scheduler, "address", "the scheduler")
+        print(f"sweep: no Dask worker is connected to {address} yet; waiting "
+              f"(start one with: dask worker {address} --nthreads 1)", file=sys.stderr)
+        client.wait_for_workers(1)
+
+
 def run_tasks(client: Any, system: System, tasks: List[Task], on_row: Callable[[Dict[str, Any]], None],
               total: int, progress: bool = True) -> None:
     """Submit ``tasks``, pass each finished row to ``on_row``; ``total`` counts skipped runs too."""
     from distributed import as_completed
     if not tasks:
         return
+    _wait_for_workers(client)
     client.register_plugin(PreloadPlugin())
     # hash=False: a fresh key per invocation; with the content hash, a second campaign on the same
     # client reused the key of the first one's scatter while it was being released, and its tasks

@@ -3,7 +3,7 @@
 Columns: ``case_id``, the varied parameters (as written in the campaign file), the metrics,
 ``status`` (ok | failed | interrupted), ``wall_time_s`` (the task on its worker: set-up, run and
 metrics), ``cpu_time_s`` (CPU time of the task's thread, FMUs included: much less than the wall
-time means the worker waited for a core) and ``error``. Floats are written with ``repr`` (17 significant digits), so a value read
+time means the worker waited for a core), ``worker`` (host:pid of the worker process) and ``error``. Floats are written with ``repr`` (17 significant digits), so a value read
 back is the value computed; an undefined metric (e.g. never converged) is an empty cell.
 """
 from __future__ import annotations
@@ -45,7 +45,7 @@ class SummaryWriter:
 
     def __init__(self, path: Path, params: Sequence[str], metrics: Sequence[str]):
         self.path = Path(path)
-        self.columns = ["case_id", *params, *metrics, "status", "wall_time_s", "cpu_time_s", "error"]
+        self.columns = ["case_id", *params, *metrics, "status", "wall_time_s", "cpu_time_s", "worker", "error"]
         self.rows: Dict[str, Dict[str, str]] = {}
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "w", newline="")
