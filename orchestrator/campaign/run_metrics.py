@@ -23,19 +23,21 @@ from ..system import System
 
 TURNING: Dict[str, str] = {"advance": "m", "transfer": "m", "tactical_diameter": "m", "DT_prime": "-",
                            "lateral_drift": "m", "steady_diameter": "m", "t90": "s", "t180": "s",
-                           "u_approach": "m/s"}
-TRACKING: Dict[str, str] = {"t_converge": "s", "rms_e_x": "m", "max_e_x": "m", "rms_e_y": "m",
-                            "max_e_y": "m", "rms_e_psi": "rad", "max_e_psi": "rad",
-                            "torque_saturated_fraction": "-", "t_x_inside": "s"}
+                           "centre_drift_per_turn": "m", "u_approach": "m/s"}
+TRACKING: Dict[str, str] = {"t_converge": "s", "t_errors_inside": "s", "rms_e_x": "m", "max_e_x": "m",
+                            "rms_e_y": "m", "max_e_y": "m", "rms_e_psi": "rad", "max_e_psi": "rad",
+                            "max_e_x_late": "m", "max_e_y_late": "m", "max_e_psi_late": "rad",
+                            "torque_saturated_fraction": "-"}
 MOTIONS: Dict[str, str] = {"rms_z": "m", "rms_phi": "rad", "rms_theta": "rad"}   # 6-DOF hull only
 DEFAULTS = {"turning_circle": ("advance", "transfer", "tactical_diameter", "DT_prime", "lateral_drift"),
-            "track": ("t_converge", "rms_e_x", "max_e_x", "rms_e_y", "max_e_y", "rms_e_psi", "max_e_psi",
-                      "torque_saturated_fraction")}
+            "track": ("t_converge", "t_errors_inside", "rms_e_x", "max_e_x", "rms_e_y", "max_e_y",
+                      "rms_e_psi", "max_e_psi", "torque_saturated_fraction")}
 STAT = re.compile(r"^(final|min|max|maxabs|mean|rms)\(([A-Za-z_]\w*)\.([A-Za-z_]\w*)\)$")
 _STATS = {"final": lambda a: a[-1], "min": np.min, "max": np.max, "maxabs": lambda a: np.max(np.abs(a)),
           "mean": np.mean, "rms": lambda a: np.sqrt(np.mean(a ** 2))}
 _NEEDS = {"turning_circle": ("hull.x", "hull.y", "hull.psi"),
-          "track": ("controller.e_x", "controller.e_y", "controller.e_psi")}
+          "track": ("controller.e_x", "controller.e_y", "controller.e_psi",
+                    "controller.s_1", "controller.s_2", "controller.s_3")}
 
 
 def scenario(system: System) -> Optional[str]:

@@ -103,7 +103,8 @@ def _track_system(hull_mode):
         return Variable(name, 0, vtype, causality, "fixed" if causality == "parameter" else "continuous",
                         start, "m" if causality == "output" else "", f"{name} [m]")
     comps = {}
-    for inst, outs in (("controller", ["e_x", "e_y", "e_psi"]), ("hull", ["x", "y", "psi", "z"])):
+    ctrl_outs = ["e_x", "e_y", "e_psi", "s_1", "s_2", "s_3"]
+    for inst, outs in (("controller", ctrl_outs), ("hull", ["x", "y", "psi", "z"])):
         variables = {"mode": var("mode", "parameter", "smc"), **{n: var(n, "output") for n in outs}}
         model = ModelInfo(Path(f"{inst}.fmu"), "g", inst, inst, variables)
         params = {"mode": hull_mode} if inst == "hull" else {}
@@ -124,20 +125,46 @@ def test_metric_names_follow_the_scenario():
 
 
 def test_tracking_metrics_use_the_runs_applied_boundary_layers(tmp_path):
-    """Scenario metrics come from orchestrator.scenario_metrics with run.json's parameters."""
+    """Scenario metrics are orchestrator.scenario_metrics' with run.json's applied parameters."""
+    from orchestrator.scenario_metrics import scenario_metrics
     t = np.linspace(0.0, 10.0, 1001)
-    cols = {"time": t, "controller.e_x": 0.05 * np.exp(-t), "controller.e_y": 0.5 * np.exp(-t),
-            "controller.e_psi": 0.02 * np.exp(-t), "hull.z": 0.1 * np.sin(t)}
+    decay = {"e_x": 0.05, "e_y": 0.5, "e_psi": 0.02, "s_1": 0.05, "s_2": 0.5, "s_3": 0.002}
+    cols = {"time": t, **{f"controller.{k}": a * np.exp(-t) for k, a in decay.items()},
+            "hull.z": 0.1 * np.sin(t)}
     np.savetxt(tmp_path / "results.csv", np.column_stack(list(cols.values())), delimiter=",",
                header=",".join(cols), comments="", fmt="%.17g")
     (tmp_path / "run.json").write_text(json.dumps(
         {"name": "track", "parameters": {"controller": {"mode": "smc", "Phi_2": 0.2}, "hull": {"mode": "3dof"}}}))
-    got = compute_metrics(tmp_path, ["t_converge", "rms_e_psi", "torque_saturated_fraction", "maxabs(hull.z)"])
-    errors = {a: cols[f"controller.e_{a}"] for a in ("x", "y", "psi")}
-    want = tracking_metrics(t, errors, {"y": 0.2, "psi": 0.01})
-    assert got["t_converge"] == want["t_converge"]
-    # e_y = 0.2 at ln 2.5 (the wiring's Phi_2 = 0.1 would give ln 5), within one 0.01 s sample
-    assert_allclose(got["t_converge"], np.log(0.5 / 0.2), atol=0.011)
-    assert got["rms_e_psi"] == want["rms_e_psi"]
+    names = ["t_converge", "t_errors_inside", "rms_e_psi", "torque_saturated_fraction"]
+    got = compute_metrics(tmp_path, names + ["maxabs(hull.z)"])
+    want = scenario_metrics(tmp_path)
+    assert {n: got[n] for n in names} == {n: want.get(n) for n in names}
+    # s_2 and e_y reach 0.2 at ln 2.5 (the default Phi_2 = 0.1 would give ln 5), within one 0.01 s sample
+    assert_allclose([got["t_converge"], got["t_errors_inside"]], np.log(0.5 / 0.2), atol=0.011)
     assert got["torque_saturated_fraction"] is None                   # sat_torque not recorded
     assert_allclose(got["maxabs(hull.z)"], 0.1, rtol=1e-4)            # sin peak at t = pi/2, sampled at 0.01 s
+
+
+def _fake_run(path, ctrl, cols):
+    path.mkdir()
+    np.savetxt(path / "results.csv", np.column_stack(list(cols.values())), delimiter=",",
+               header=",".join(cols), comments="", fmt="%.17g")
+    (path / "run.json").write_text(json.dumps({"name": "x", "parameters": {"controller": ctrl,
+                                                                           "hull": {"mode": "6dof"}}}))
+    return path
+
+
+def test_metric_tables_list_what_scenario_metrics_returns(tmp_path):
+    """The campaign checks names before any run: its tables must match orchestrator.scenario_metrics."""
+    from orchestrator.campaign.run_metrics import MOTIONS, TRACKING, TURNING
+    from orchestrator.scenario_metrics import scenario_metrics
+    t = np.linspace(0.0, 30.0, 301)
+    hull = {"hull.x": 5 * t, "hull.y": 0 * t, "hull.psi": 0.2 * t, "hull.u": 0 * t + 5,
+            "hull.z": np.sin(t), "hull.phi": 0.1 * np.sin(t), "hull.theta": 0.1 * np.cos(t)}
+    ctrl = {f"controller.{k}": np.exp(-t) for k in ("e_x", "e_y", "e_psi", "s_1", "s_2", "s_3")}
+    track = _fake_run(tmp_path / "track", {"mode": "smc"},
+                      {"time": t, **hull, **ctrl, "propulsion.sat_torque": 0 * t})
+    turn = _fake_run(tmp_path / "turn", {"mode": "turning_circle", "t_turn": 1.0, "delta_turn": 0.4},
+                     {"time": t, **hull})
+    assert set(scenario_metrics(track)) == set(TRACKING) | set(MOTIONS)
+    assert set(scenario_metrics(turn)) == set(TURNING) | set(MOTIONS)
