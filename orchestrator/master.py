@@ -190,6 +190,10 @@ class Master:
 
     def _step_fail(self, inst: Instance, t: float, what: str, status: int) -> None:
         inst.note(status)
+        logged = inst.last_error()
+        if t == self.exp.start and _PARAM_ERROR in logged:
+            # a parameter the FMU can only check against the step size (e.g. the hull's dt_sub)
+            raise BadInput(f"instance {inst.name}: bad parameter value: {logged}")
         raise SimulationFailed(f"instance {inst.name} failed at t={t:g}: {inst.last_error()}"
                                + ("" if what == "doStep" else f" ({what})"), inst.name, t)
 
