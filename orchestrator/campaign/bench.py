@@ -52,8 +52,10 @@ def _campaign(tmp: Path, n_runs: int, stop: float, fixture_steps: int) -> Tuple[
 
 
 def _serial(campaign: Path, out: Path) -> Tuple[float, float]:
-    """(wall, CPU) time of the campaign's cases run one after another in this process (after a warm-up)."""
+    """(wall, CPU) time of the campaign's cases run one after another in this process (after a
+    warm-up), each followed by its metrics as in a worker: the same work as the campaign's tasks."""
     from ..runner import run
+    from .run_metrics import compute_metrics
     from .sweep import prepare
     p = prepare(campaign, out)
     exp = p.campaign.experiment
@@ -63,6 +65,7 @@ def _serial(campaign: Path, out: Path) -> Tuple[float, float]:
         result = run(p.system, out_dir=out / case.case_id, stop_time=exp.get("stop"), overrides=case.overrides)
         if result.status != "ok":
             raise RuntimeError(f"serial run {case.case_id} failed: {result.message}")
+        compute_metrics(result.out_dir, p.metrics)
     return time.perf_counter() - t0, time.thread_time() - c0
 
 
