@@ -88,7 +88,7 @@ def _parallel(campaign: Path, out: Path, workers: int) -> Tuple[float, float, fl
     return startup, wall, cpu
 
 
-def run_benchmarks(n_runs: int = 8, workers: int = 2, stop: float = 10.0,
+def run_benchmarks(n_runs: int = 8, workers: int = 2, stop: float = 30.0,
                    fixture_steps: int = 20000) -> List[Row]:
     """Rows (label, value, unit) for ``python -m orchestrator bench``."""
     with tempfile.TemporaryDirectory(prefix="campaign_bench_") as tmp:
