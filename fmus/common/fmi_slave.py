@@ -100,6 +100,13 @@ class ShipSlave(Fmi2Slave):
             elif causality == "output":
                 self._real_out.append(name)
 
+    def declare_table(self, causality: str, rows, start: Any = 0.0) -> None:
+        """Declare many variables: rows of ``(name, start, description)`` or, with the common
+        ``start``, ``(name, description)``."""
+        for row in rows:
+            name, value, desc = row if len(row) == 3 else (row[0], start, row[1])
+            self.declare(name, causality, value, desc)
+
     def parameter_values(self) -> Dict[str, Any]:
         return {n: getattr(self, n) for n in self._parameters}
 

@@ -85,12 +85,9 @@ class Controller(ShipSlave):
         super().__init__(**kwargs)
         self.author = "shipfmu"
         self.description = "Sliding-mode track keeping (Khaled & Chalhoub 2010, section 3)"
-        for name, desc in INPUTS:
-            self.declare(name, "input", 0.0, desc)
-        for name, desc in OUTPUTS:
-            self.declare(name, "output", 0.0, desc)
-        for name, start, desc in PARAMETERS:
-            self.declare(name, "parameter", start, desc)
+        self.declare_table("input", INPUTS)
+        self.declare_table("output", OUTPUTS)
+        self.declare_table("parameter", PARAMETERS)
 
     def _params(self) -> ControllerParams:
         g = lambda *names: tuple(float(getattr(self, n)) for n in names)  # noqa: E731

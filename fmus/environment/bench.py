@@ -15,13 +15,13 @@ same API (evaluation cost does not depend on the values). Run: ``python -m fmus.
 """
 from __future__ import annotations
 
-import statistics
 import time
 
 import numpy as np
 
 from fmus.common.seastate import SeaState, SeaStateParams
 from fmus.environment.model import EnvironmentModel, EnvironmentParams
+from fmus.common.timing import per_call_us
 
 
 class _SyntheticDB:
@@ -41,17 +41,6 @@ def _database():
         return _SyntheticDB(), "synthetic db"
 
 
-def _per_call_us(fn, n: int, repeats: int = 5) -> float:
-    fn(0)
-    samples = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for k in range(n):
-            fn(k)
-        samples.append((time.perf_counter() - t) / n * 1e6)
-    return statistics.median(samples)
-
-
 def _slave_step_us(n: int) -> float:
     from fmus.environment.environment_fmu import Environment   # needs pythonfmu
     s = Environment(instance_name="bench", resources="/tmp")
@@ -62,7 +51,7 @@ def _slave_step_us(n: int) -> float:
     def step(k):
         s.psi = 1e-3 * (k % 100)
         s.do_step(k * h, h)
-    return _per_call_us(step, n)
+    return per_call_us(step, n)
 
 
 def run_benchmarks(n: int = 500) -> list[tuple[str, float, str]]:
@@ -72,12 +61,12 @@ def run_benchmarks(n: int = 500) -> list[tuple[str, float, str]]:
     model = EnvironmentModel(EnvironmentParams(), db)
     build_ms = (time.perf_counter() - t) * 1e3
     waves, n_comp = model.waves, model.waves.active.size
-    exc_us = _per_call_us(lambda k: waves.evaluate(0.05 * k, 0.1 * k, 0.0, 1e-3 * (k % 100)), n)
-    wind_us = _per_call_us(lambda k: model.wind.loads(1e-3 * k, 2.0, 0.1), n)
-    cur_us = _per_call_us(lambda k: model.current.loads(1e-3 * k, 2.0, 0.1), n)
+    exc_us = per_call_us(lambda k: waves.evaluate(0.05 * k, 0.1 * k, 0.0, 1e-3 * (k % 100)), n)
+    wind_us = per_call_us(lambda k: model.wind.loads(1e-3 * k, 2.0, 0.1), n)
+    cur_us = per_call_us(lambda k: model.current.loads(1e-3 * k, 2.0, 0.1), n)
     sea = SeaState(SeaStateParams())
     X, Y = np.meshgrid(np.arange(-47.5, 50.0, 5.0), np.arange(-9.0, 10.0, 2.0))
-    elev_us = _per_call_us(lambda k: sea.elevation(X, Y, 0.05 * k), max(n // 5, 2))
+    elev_us = per_call_us(lambda k: sea.elevation(X, Y, 0.05 * k), max(n // 5, 2))
     rows = [
         ("environment doStep (in-process slave)", _slave_step_us(n), "us"),
         (f"wave excitation evaluate ({n_comp} components, {source})", exc_us, "us"),

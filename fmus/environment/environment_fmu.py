@@ -73,10 +73,8 @@ class Environment(ShipSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        for name, start, desc in _PARAMETERS:
-            self.declare(name, "parameter", start, desc)
-        for name, desc in _INPUTS:
-            self.declare(name, "input", 0.0, desc)
+        self.declare_table("parameter", _PARAMETERS)
+        self.declare_table("input", _INPUTS)
         for src, label in (("env", "total environmental"), ("wave", "first-order wave")):
             for dof, unit in zip(_DOFS, _UNITS):
                 self.declare(f"{dof}_{src}", "output", 0.0, f"{label} load {dof}, body axes about o [{unit}]")

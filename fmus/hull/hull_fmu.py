@@ -67,8 +67,7 @@ class Hull(ShipSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        for name, start, doc in _parameters():
-            self.declare(name, "parameter", start, doc)
+        self.declare_table("parameter", _parameters())
         for src, doc in SOURCES.items():
             for a, u in zip(AXES, FORCE_UNIT):
                 self.declare(f"{a}_{src}", "input", 0.0, f"{doc} {a}, body axes about o [{u}]")

@@ -13,22 +13,10 @@ Run: ``python -m fmus.propulsion.bench``.
 """
 from __future__ import annotations
 
-import statistics
-import time
 
 from fmus.propulsion.actuators import Commands, PropulsionModel
 from fmus.propulsion.propeller import Propeller
-
-
-def _per_call_us(fn, n: int, repeats: int = 5) -> float:
-    fn(0)
-    samples = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for k in range(n):
-            fn(k)
-        samples.append((time.perf_counter() - t) / n * 1e6)
-    return statistics.median(samples)
+from fmus.common.timing import per_call_us
 
 
 def _slave_step_us(n: int) -> float:
@@ -43,7 +31,7 @@ def _slave_step_us(n: int) -> float:
         s.F_th_cmd = 3e7 + 1e5 * (k % 100)     # a new command every step: no caching
         s.f_L_cmd = -1e5 * (k % 7)
         s.do_step(k * h, h)
-    return _per_call_us(step, n)
+    return per_call_us(step, n)
 
 
 def run_benchmarks(n: int = 2000) -> list[tuple[str, float, str]]:
@@ -52,15 +40,15 @@ def run_benchmarks(n: int = 2000) -> list[tuple[str, float, str]]:
     model = PropulsionModel()
     rows = [
         ("propulsion: propeller limit logic, unsaturated",
-         _per_call_us(lambda k: prop.deliver(3e7 + 1e3 * k, 3.2), n), "us/call"),
+         per_call_us(lambda k: prop.deliver(3e7 + 1e3 * k, 3.2), n), "us/call"),
         ("propulsion: propeller limit logic, torque-limited",
-         _per_call_us(lambda k: prop.deliver(6e7 + 1e3 * k, 3.2), n), "us/call"),
+         per_call_us(lambda k: prop.deliver(6e7 + 1e3 * k, 3.2), n), "us/call"),
         ("propulsion: propeller limit logic, speed-limited astern",
-         _per_call_us(lambda k: prop.deliver(-6e7 - 1e3 * k, 3.2), n), "us/call"),
+         per_call_us(lambda k: prop.deliver(-6e7 - 1e3 * k, 3.2), n), "us/call"),
         ("propulsion: thrust/torque forward map",
-         _per_call_us(lambda k: prop.thrust_torque(200.0 + 1e-3 * k, 3.2), n), "us/call"),
+         per_call_us(lambda k: prop.thrust_torque(200.0 + 1e-3 * k, 3.2), n), "us/call"),
         ("propulsion: actuator model evaluate",
-         _per_call_us(lambda k: model.evaluate(Commands(3e7 + 1e3 * k, 1e5, -2e5, 0.0),
+         per_call_us(lambda k: model.evaluate(Commands(3e7 + 1e3 * k, 1e5, -2e5, 0.0),
                                                3.2, 0.05, 0.001), n), "us/call"),
     ]
     try:

@@ -85,14 +85,10 @@ class Propulsion(ShipSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        for name, start, desc in _PARAMETERS:
-            self.declare(name, "parameter", start, desc)
-        for name, desc in _INPUTS:
-            self.declare(name, "input", 0.0, desc)
-        for name, desc in _LOADS + _OUTPUTS:
-            self.declare(name, "output", 0.0, desc)
-        for name, desc in _FLAGS:
-            self.declare(name, "output", False, desc)
+        self.declare_table("parameter", _PARAMETERS)
+        self.declare_table("input", _INPUTS)
+        self.declare_table("output", _LOADS + _OUTPUTS)
+        self.declare_table("output", _FLAGS, start=False)
 
     def setup_model(self) -> None:
         g = lambda n: float(getattr(self, n))  # noqa: E731
