@@ -33,11 +33,13 @@ LID_Z = -0.3               #: lid depth [m]: smoothest B(w) of -0.01..-0.8 (docs
 
 
 def omega_grid(w_max: float = 2.8) -> np.ndarray:
-    """Computed frequencies [rad/s]: 0.05-0.4 step 0.05, 0.45-1.6 step 0.05 (resonances), 0.1 above."""
-    low = np.arange(0.05, 0.40001, 0.05)
-    mid = np.arange(0.45, 1.60001, 0.05)
-    high = np.arange(1.7, w_max + 1e-9, 0.1)
-    return np.round(np.concatenate([low, mid, high]), 6)
+    """Computed frequencies [rad/s]: 0.05 to w_max in steps of 0.05 (56 for w_max = 2.8).
+
+    0.05 rad/s resolves the resonances near 1 rad/s and, up to 2.8 rad/s, the oscillation of the
+    head-sea surge force (end-wall pressure ~ sin(k L / 2), period 0.31/w rad/s in w) with >= 2
+    points per period; a 0.1 rad/s step above 1.6 rad/s aliased it.
+    """
+    return np.round(np.arange(0.05, w_max + 1e-9, 0.05), 6)
 
 
 def make_body(radius: float, quadrature: str | None = None):

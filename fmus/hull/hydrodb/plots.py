@@ -4,7 +4,8 @@
   response C exp(A t) B (like paper Figure 3, which shows K_15 = surge-pitch, zero-based (0, 4));
 - ``added_mass.png``, ``damping.png``: diagonal and coupling entries of A(w), B(w) with A_inf
   and the tails beyond the computed range;
-- ``excitation.png``: |X_j(w)| per DOF for chi = 0, 45, 90, 135, 180 deg.
+- ``excitation.png``: |X_j(w)| per DOF for chi = 0, 30, 60, 90 deg (the fore-aft symmetric box
+  has |X_j(180 deg - chi)| = |X_j(chi)|).
 DOF numbers in file names and titles are one-based, as in the paper (K_15 = entry (0, 4)).
 """
 from __future__ import annotations
@@ -35,7 +36,8 @@ def plot_retardation(db, out: Path) -> list:
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.plot(t, K[:, m.k, m.l], "k-", label="K(t), eq. 5 (BEM damping)")
         ax.plot(t, khat, "r--", label=f"state space, order {m.order}")
-        ax.set(xlabel="t [s]", ylabel=f"K_{m.k + 1}{m.l + 1}(t) [SI]",
+        unit = ("kg/s^2", "kg m/s^2", "kg m^2/s^2")[(m.k >= 3) + (m.l >= 3)]
+        ax.set(xlabel="t [s]", ylabel=f"K_{m.k + 1}{m.l + 1}(t) [{unit}]",
                title=f"K_{m.k + 1}{m.l + 1} ({DOF_NAMES[m.k]}-{DOF_NAMES[m.l]}), "
                      f"normalized RMS error {100 * m.nrmse:.2f} %")
         ax.grid(True)
@@ -85,7 +87,7 @@ def plot_excitation(db, out: Path) -> list:
     plt = _plt()
     w = np.linspace(0.01, 1.3 * db.omega[-1], 500)
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
-    for deg in (0, 45, 90, 135, 180):
+    for deg in (0, 30, 60, 90):         # |X(180 - chi)| = |X(chi)| (fore-aft symmetry)
         x = np.abs(db.excitation(w, np.radians(deg)))
         for j, ax in enumerate(axes.flat):
             ax.plot(w, x[:, j], label=f"chi = {deg} deg")
@@ -94,7 +96,8 @@ def plot_excitation(db, out: Path) -> list:
         ax.set_xlabel("w [rad/s]", fontsize=8)
         ax.grid(True)
     axes.flat[0].legend(fontsize=7)
-    fig.suptitle("wave excitation per unit amplitude (total = Froude-Krylov + diffraction)")
+    fig.suptitle("wave excitation per unit amplitude (total = Froude-Krylov + diffraction); "
+                 "chi = 0 following, 90 deg beam")
     fig.tight_layout()
     p = out / "excitation.png"
     fig.savefig(p, dpi=100)

@@ -15,7 +15,8 @@ Identification (Kristiansen, Hjulstad & Egeland 2005; Perez & Fossen 2008 sectio
    feedthrough D' is dropped (D = 0: relative degree one, K(0+) != 0) and reported;
 5. C is re-estimated by linear least squares against K(t) with the zero at s = 0 imposed
    (K_hat(0) = int K dt = B(0) = 0): without it, the small static gain error of the
-   realization made Re K_hat(jw) < 0 near w = 0 (up to -5 % of the peak damping);
+   realization made Re K_hat(jw) < 0 near w = 0 (up to -5 % of the peak damping); for diagonal
+   entries subject to Re K_hat(jw_i) >= 0 on a frequency grid (passivity, a small QP);
 6. (only if the error target is missed) A refined by scipy.optimize.least_squares with C
    re-solved inside (variable projection), starting from the balanced model.
 Order selection: the lowest n in 2..8 that is stable, passive (diagonal entries), and has a
@@ -128,24 +129,44 @@ def impulse_response(A, B, C, t: np.ndarray) -> np.ndarray:
     return state_impulse_response(A, B, t) @ C
 
 
-def refit_output(A, B, t: np.ndarray, K: np.ndarray) -> np.ndarray:
+def refit_output(A, B, t: np.ndarray, K: np.ndarray, b_peak: float | None = None) -> np.ndarray:
     """Least-squares C for given (A, B) with the zero at s = 0 imposed: K_hat(0) = -C A^-1 B = 0.
 
-    The impulse response is linear in C, so this is a linear least-squares problem in the null
-    space of the constraint (Perez & Fossen 2008, property 1; it also removes the gain error of
-    the dropped feedthrough D').
+    The impulse response and Re K_hat(jw) are linear in C, so this is a small quadratic program:
+    least squares in the null space of the constraint (Perez & Fossen 2008, property 1; it also
+    removes the gain error of the dropped feedthrough D'), and, if ``b_peak`` (the peak damping
+    of a diagonal entry) is given, subject to Re K_hat(jw_i) >= -PASSIVITY_TOL/2 * b_peak on a
+    frequency grid (SLSQP from the unconstrained solution; half the tolerance leaves room for
+    the points between the grid's). Strict Re >= 0 tripled the roll error (1 % -> 3.3 %).
     """
-    g = -linalg.solve(A, B)
-    null = linalg.null_space(g[None, :])
-    z = linalg.lstsq(state_impulse_response(A, B, t) @ null, K)[0]
+    null = linalg.null_space(linalg.solve(A, B)[None, :])
+    E = state_impulse_response(A, B, t) @ null
+    z = linalg.lstsq(E, K)[0]
+    if b_peak is not None:
+        w = _passivity_grid()[::3]
+        G = (_resolvent(A, B, w).real @ null) / b_peak
+        lim = -0.5 * PASSIVITY_TOL
+        if (G @ z).min() < lim:
+            scale = float(np.linalg.norm(K))**2
+            res = optimize.minimize(
+                lambda x: np.sum((E @ x - K)**2) / scale, z,
+                jac=lambda x: 2 * E.T @ (E @ x - K) / scale, method="SLSQP",
+                constraints=[{"type": "ineq", "fun": lambda x: G @ x - lim, "jac": lambda x: G}],
+                options={"maxiter": 200, "ftol": 1e-12})
+            z = res.x
     return null @ z
+
+
+def _resolvent(A, B, w: np.ndarray) -> np.ndarray:
+    """(jw I - A)^-1 B for each w: complex (len(w), n); K_hat(jw) = this @ C."""
+    lam, V = linalg.eig(A)
+    vb = linalg.solve(V, B)
+    return (vb[None, :] / (1j * w[:, None] - lam[None, :])) @ V.T
 
 
 def frequency_response(A, B, C, w: np.ndarray) -> np.ndarray:
     """K_hat(jw) = C (jw I - A)^-1 B, complex (len(w),)."""
-    lam, V = linalg.eig(A)
-    cb = (C @ V) * linalg.solve(V, B)
-    return (cb[None, :] / (1j * w[:, None] - lam[None, :])).sum(axis=1)
+    return _resolvent(A, B, np.asarray(w, dtype=float)) @ C
 
 
 def _modal_impulse(A, B, t) -> np.ndarray:
@@ -153,7 +174,7 @@ def _modal_impulse(A, B, t) -> np.ndarray:
     return ((np.exp(np.outer(t, lam)) * linalg.solve(V, B)) @ V.T).real
 
 
-def refine(A, B, t: np.ndarray, K: np.ndarray, max_nfev: int = 60):
+def refine(A, B, t: np.ndarray, K: np.ndarray, max_nfev: int = 60, b_peak: float | None = None):
     """Nonlinear least-squares refinement of A (variable projection: C from refit_output).
 
     Starts from the balanced realization; poles are kept left of -POLE_MARGIN (time constants
@@ -172,7 +193,7 @@ def refine(A, B, t: np.ndarray, K: np.ndarray, max_nfev: int = 60):
 
     sol = optimize.least_squares(residual, A.ravel(), method="trf", max_nfev=max_nfev)
     a = sol.x.reshape(n, n)
-    return a, refit_output(a, B, t, K)
+    return a, refit_output(a, B, t, K, b_peak)
 
 
 def _passivity_grid() -> np.ndarray:
@@ -208,7 +229,7 @@ def fit_entry(K: np.ndarray, t: np.ndarray, diagonal: bool, b_peak: float) -> di
             break                         # the realization has fewer than n significant states
         pr, gr, cr, hsv = balanced_truncation(phi, gam, c, n)
         A, B, C, D = bilinear_to_continuous(pr, gr, cr, 0.5 * ts * K[0] / scale, ts)
-        C = refit_output(A, B, t, K)
+        C = refit_output(A, B, t, K, b_peak if diagonal else None)
         chk = check_model(A, B, C, t, K, diagonal, b_peak)
         ok = chk["max_pole_real"] < 0 and chk["passive"]
         cand = dict(chk, A=A, B=B, C=C, order=n, D_dropped=float(D * scale),
@@ -224,7 +245,7 @@ def fit_entry(K: np.ndarray, t: np.ndarray, diagonal: bool, b_peak: float) -> di
 
 def _try_refine(best: dict, t, K, diagonal: bool, b_peak: float) -> dict:
     """Refine the best balanced model if it misses NRMSE_TARGET; keep it only if it still passes."""
-    A, C = refine(best["A"], best["B"], t, K)
+    A, C = refine(best["A"], best["B"], t, K, b_peak=b_peak if diagonal else None)
     chk = check_model(A, best["B"], C, t, K, diagonal, b_peak)
     if chk["max_pole_real"] < -POLE_MARGIN and chk["passive"] and chk["nrmse"] < best["nrmse"]:
         return dict(best, **chk, A=A, C=C, refined=True)
