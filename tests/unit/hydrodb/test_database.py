@@ -105,9 +105,8 @@ def test_long_wave_pitch_and_roll(db):
     # the hydrostatic moment of the tilt about o; diffraction adds (G. I. Taylor) g k a A_0[j, i]
     # with i the surge (pitch) or sway (roll) DOF. Zero by symmetry: roll in head/following
     # seas and pitch in beam seas.
-    w, k = db.omega[0], db.omega[0]**2 / G
+    k = db.omega[0]**2 / G
     c55, c44 = RHO_G * (I_L - VOL * 2.4), RHO_G * (I_T - VOL * 2.4)
-    x0, x90 = db.X_fk[0] + db.X_diff[0], None
     x90 = db.X_fk[0, idx(db, 90)] + db.X_diff[0, idx(db, 90)]
     x0 = db.X_fk[0, idx(db, 0)] + db.X_diff[0, idx(db, 0)]
     # FK alone: O((kL)^2) corrections at kL = 0.025: tolerance 1 %
