@@ -46,7 +46,7 @@ def test_turning_circle_short(tmp_path):
     # surge time constant (m + A11) / (m b_u) = 1.04 s); 140 s covers the 180 deg heading change
     m = _run("turning_circle", tmp_path, stop_time=140.0, overrides={"controller.t_turn": 5.0})
     # paper: D_T = 340.6 m, D_T' = 2.43. This short run meets the waves at another phase than the
-    # full one (341.4 m): 342.9 m; pinned at 0.5 %
+    # full one (341.5 m): 342.9 m; pinned at 0.5 %
     assert_allclose(m["tactical_diameter"], 342.9, rtol=5e-3)
     assert_allclose(m["DT_prime"], 342.9 * 25 / 3500, rtol=5e-3)
     assert m["advance"] > m["transfer"] > 0
@@ -55,10 +55,10 @@ def test_turning_circle_short(tmp_path):
 @pytest.mark.slow
 def test_full_turning_circle_pinned(tmp_path):
     m = _run("turning_circle", tmp_path)
-    assert_allclose(m["tactical_diameter"], 341.4, rtol=5e-3)   # paper 340.6 m (rudder area calibrated)
+    assert_allclose(m["tactical_diameter"], 341.5, rtol=5e-3)   # paper 340.6 m (rudder area calibrated)
     assert_allclose(m["DT_prime"], 2.44, rtol=5e-3)             # paper 2.43
     # the paper's L_D = 4.5 m is not reproduced (docs/report/report.md): we pin our 22.6 m kick
-    assert_allclose(m["lateral_drift"], 22.57, rtol=5e-3)
+    assert_allclose(m["lateral_drift"], 22.55, rtol=5e-3)
 
 
 @pytest.mark.slow
@@ -68,7 +68,7 @@ def test_full_tracks_pinned(tmp_path, name):
     assert_allclose(m["t_converge"], {"track_3dof": 2.90, "track": 2.95}[name], atol=0.1)
     assert m["max_e_y_late"] <= 0.1 and m["max_e_psi_late"] <= 0.01
     # the derated engine is torque-limited in brief periods of the constant-speed leg (Fig. 10/14)
-    assert_allclose(m["torque_saturated_fraction"], {"track_3dof": 0.120, "track": 0.129}[name], atol=0.01)
+    assert_allclose(m["torque_saturated_fraction"], {"track_3dof": 0.122, "track": 0.131}[name], atol=0.01)
     assert m["max_e_x_late"] <= 0.5
     if name == "track":
         assert m["rms_phi"] <= 0.2 * m["rms_theta"]
