@@ -10,7 +10,8 @@ For each shipped scenario, over its first ``SIM_TIME`` seconds:
    inside the FMUs' doStep: FMI calls, transfers, the master's logic), where the time goes per FMU,
    and the process's peak resident memory (target < 500 MB).
 The in-process loop runs first so that the host imports the project's own ``fmus`` package, which
-the FMUs then share (fmi-notes.md): both loops run the same code.
+the FMUs then share (fmi-notes.md): both loops run the same code. Each loop runs ``REPEATS``
+times, alternating, and the fastest run counts (wall time on a shared machine only gets worse).
 """
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ from orchestrator.wiring import load_wiring
 Row = Tuple[str, float, str]
 SCENARIOS = ("track_3dof", "track", "turning_circle")
 SIM_TIME = 20.0   #: simulated seconds per scenario [s]
+REPEATS = 3       #: runs of each loop; the fastest counts
 
 
 def _cosim_stepping(system) -> Tuple[float, float]:
@@ -43,8 +45,14 @@ def scenario_rows(name: str, sim_time: float = SIM_TIME) -> List[Row]:
     from orchestrator.build import REPO
     system = load_wiring(REPO / "ssp" / f"{name}.json")
     system = system.with_experiment(stop=system.experiment.start + sim_time)
-    ip = run_inprocess(system)   # records the same columns the master reads
-    init, cosim = _cosim_stepping(system)
+    # best of REPEATS, alternating, so both loops see warm caches (the first run of each pays for
+    # lazy set-up: wave-grid matrices, excitation tables) and the same machine load
+    ips, cosims = [], []
+    for _ in range(REPEATS):
+        ips.append(run_inprocess(system))   # records the same columns the master reads
+        cosims.append(_cosim_stepping(system))
+    ip = min(ips, key=lambda r: r.wall_time)
+    init, cosim = min(cosims, key=lambda r: r[1])
     inside = sum(ip.do_step_time.values())
     rows: List[Row] = [
         (f"{name}: co-simulation stepping wall time ({sim_time:g} s simulated)", cosim, "s"),

@@ -60,6 +60,7 @@ class ShipSlave(Fmi2Slave):
         self._parameter_vrs: set = set()
         self._real_attr: Dict[int, str] = {}          # vr -> attribute of a declared Real
         self._real_getters: Dict[Tuple[int, ...], Callable] = {}
+        self._real_setters: Dict[Tuple[int, ...], Any] = {}
         self._real_in: List[str] = []
         self._real_out: List[str] = []
 
@@ -191,8 +192,22 @@ class ShipSlave(Fmi2Slave):
         return super().get_boolean(vrs)
 
     def set_real(self, vrs, values):
-        super().set_real(vrs, values)
-        self._mark(vrs)
+        key = tuple(vrs)
+        plan = self._real_setters.get(key)
+        if plan is None:
+            names = [self._real_attr.get(vr) for vr in key]
+            plan = (names, any(vr in self._parameter_vrs for vr in key)) if None not in names else False
+            self._real_setters[key] = plan
+        if plan is False:              # not all declared Reals: pythonfmu's checks and errors
+            super().set_real(vrs, values)
+            self._mark(vrs)
+            return
+        names, has_parameter = plan
+        for name, value in zip(names, values):
+            setattr(self, name, value)
+        self._dirty_inputs = True
+        if has_parameter:
+            self._dirty_params = True
 
     def set_integer(self, vrs, values):
         super().set_integer(vrs, values)
