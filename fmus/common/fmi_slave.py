@@ -172,13 +172,14 @@ class ShipSlave(Fmi2Slave):
         self._dirty_inputs = True
 
     def get_real(self, vrs):
-        self._refresh_in_init()
+        if self._in_init:
+            self._refresh_in_init()
         key = tuple(vrs)
-        getter = self._real_getters.get(key)
-        if getter is None:
+        try:
+            getter = self._real_getters[key]
+        except KeyError:
             names = [self._real_attr.get(vr) for vr in key]
-            getter = _tuple_getter(names) if None not in names else False
-            self._real_getters[key] = getter
+            getter = self._real_getters[key] = _tuple_getter(names) if None not in names else False
         if getter is False:            # not all declared Reals: pythonfmu's checks and errors
             return super().get_real(vrs)
         return [float(v) for v in getter(self)]
@@ -193,8 +194,9 @@ class ShipSlave(Fmi2Slave):
 
     def set_real(self, vrs, values):
         key = tuple(vrs)
-        plan = self._real_setters.get(key)
-        if plan is None:
+        try:
+            plan = self._real_setters[key]
+        except KeyError:
             names = [self._real_attr.get(vr) for vr in key]
             plan = (names, any(vr in self._parameter_vrs for vr in key)) if None not in names else False
             self._real_setters[key] = plan
