@@ -72,3 +72,12 @@ def test_full_tracks_pinned(tmp_path, name):
     assert m["max_e_x_late"] <= 0.5
     if name == "track":
         assert m["rms_phi"] <= 0.2 * m["rms_theta"]
+
+
+@pytest.mark.slow
+def test_turning_circle_with_a_smaller_yaw_inertia_reproduces_the_papers_three_numbers(tmp_path):
+    # docs/model.md: the lateral drift is set by the yaw inertia the paper omits; k_zz = 16.5 m with
+    # the rudder re-fitted (1.6 m^2) gives D_T 338.8 m (paper 340.6), D_T' 2.42 (2.43), L_D 4.50 m (4.5)
+    m = _run("turning_circle", tmp_path, overrides={"hull.k_zz": 16.5, "propulsion.A_rud": 1.6})
+    assert_allclose([m["tactical_diameter"], m["lateral_drift"]], [338.8, 4.50], rtol=5e-3)
+    assert_allclose(m["DT_prime"], 2.43, atol=0.02)
