@@ -61,7 +61,7 @@ ROWS: List[Row] = [
         "within a factor 2 of 4.5 m", lambda v: 2.25 <= v <= 9.0,
         "the paper does not define L_D; we measure the outward kick of o after the rudder is put over. It is set "
         "by the yaw inertia the paper does not give: the turn rate needs a rudder side force of about "
-        "I_z b_r r / |x_r|, which pushes the hull sideways. With k_zz = 0.25 L (ours) the kick is 22.6 m; "
+        "I_z b_r r / abs(x_r), which pushes the hull sideways. With k_zz = 0.25 L (ours) the kick is 22.6 m; "
         "re-fitting the rudder area to the same D_T, k_zz = 15 m gives 3.2 m and 17 m gives 5.2 m, so the "
         "paper's 4.5 m implies k_zz of about 0.165 L, well below a uniform box's 0.29 L: with k_zz = 16.5 m and "
         "A_rud = 1.6 m^2 we get D_T 338.8 m, D_T' 2.42, L_D 4.50 m (docs/model.md)."),
@@ -165,8 +165,9 @@ def table(metrics: Dict[str, Dict]) -> str:
         v = r.ours(metrics)
         ours = "n/a" if v is None else r.fmt.format(v)
         ok = "n/a" if v is None else ("yes" if r.agrees(v) else "no")
-        note = "" if ok == "yes" else (r.why_not or "see the figures")
-        lines.append(f"| {r.scenario} | {r.quantity} | {r.paper} | {ours} | {r.criterion} | {ok} | {note} |")
+        note = r.why_not or "see the figures" if ok == "no" else ""
+        cells = [r.scenario, r.quantity, r.paper, ours, r.criterion, ok, note]
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(lines)
 
 

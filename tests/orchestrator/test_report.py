@@ -1,0 +1,31 @@
+"""The report table: one row per comparison, agreement by the stated criterion, a reason when not."""
+from orchestrator.report import ROWS, existing_metrics, table
+
+
+def _cells(md):
+    rows = [r for r in md.splitlines()[2:]]
+    return [[c.strip() for c in r.strip("|").split("|")] for r in rows]
+
+
+def test_rows_agree_or_say_why(tmp_path):
+    metrics = {"turning_circle": {"tactical_diameter": 340.0, "DT_prime": 2.43, "lateral_drift": 30.0},
+               "track_3dof": {"t_converge": 2.0, "torque_saturated_fraction": 0.1},
+               "track": {"torque_saturated_fraction": 0.05}}
+    cells = _cells(table(metrics))
+    assert len(cells) == len(ROWS)
+    assert all(len(c) == 7 for c in cells)            # no stray "|" inside a cell
+    by_q = {(c[0], c[1]): c for c in cells}
+    assert by_q[("turning_circle", "tactical diameter D_T [m]")][5] == "yes"
+    drift = by_q[("turning_circle", "lateral drift L_D [m]")]
+    assert drift[5] == "no" and "yaw inertia" in drift[6]
+    # 6-DOF saturation compared with the 3-DOF number: 0.05 < 0.1 -> "no"
+    sat6 = [c for c in cells if c[0] == "track" and c[1].startswith("fraction")][0]
+    assert sat6[5] == "no" and "0.100" in sat6[4]
+    # a metric the runs did not produce is n/a, not a guess
+    assert by_q[("track", "RMS roll / RMS pitch [-]")][3] == "n/a"
+
+
+def test_existing_metrics_reports_missing_runs(tmp_path):
+    m = existing_metrics(tmp_path)
+    assert m["track"]["status"] == "missing" and m["hull"]["status"] == "ok"
+    assert abs(m["hull"]["range_of_stability"] - 84.3) < 0.05   # KG is calibrated to 84.3 deg
