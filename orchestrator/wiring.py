@@ -53,9 +53,11 @@ def parse_json(text: str, where: str) -> Any:
         raise BadInput(f"{where}: invalid JSON: {exc}") from None
 
 
-def validate_schema(doc: Any, where: str) -> None:
+def validate_schema(doc: Any, where: str, schema: Optional[dict] = None) -> None:
+    """Check ``doc`` against ``schema`` (default: the wiring schema); the best-matching error as
+    one BadInput line ``<where>: <path>: <message>``."""
     import jsonschema
-    validator = jsonschema.Draft202012Validator(_schema())
+    validator = jsonschema.Draft202012Validator(_schema() if schema is None else schema)
     error = jsonschema.exceptions.best_match(validator.iter_errors(doc))
     if error is not None:
         loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in error.absolute_path)

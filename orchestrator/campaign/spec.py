@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
 from ..errors import BadInput
+from .. import wiring
 from ..wiring import parse_json
 
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "ssp" / "campaign.schema.json"
@@ -59,12 +60,8 @@ def _schema() -> dict:
 
 
 def validate_schema(doc: Any, where: str) -> None:
-    import jsonschema
-    validator = jsonschema.Draft202012Validator(_schema())
-    error = jsonschema.exceptions.best_match(validator.iter_errors(doc))
-    if error is not None:
-        loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in error.absolute_path)
-        raise BadInput(f"{where}: {loc.lstrip('.') or '(top level)'}: {error.message}")
+    """Check a campaign document against ssp/campaign.schema.json (one BadInput line)."""
+    wiring.validate_schema(doc, where, _schema())
 
 
 def _range_values(spec: Dict[str, Any], where: str) -> Tuple[Any, ...]:
