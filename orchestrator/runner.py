@@ -84,6 +84,7 @@ def _loop(master: Master, rec: CsvRecorder, bar: Progress, stop: "_StopFlag", de
           pos: Dict[str, Any]) -> None:
     """Initialize and step to the end; ``pos`` tracks completed steps and time for the record."""
     master.initialize()
+    pos["init_s"] = time.perf_counter() - pos["wall0"]
     buf, idx = master.buf, master.record_idx
     rec.add(pos["t"], buf[idx])
     wall0 = pos["wall0"]
@@ -123,8 +124,10 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
         rec.close()
         wall = time.perf_counter() - pos["wall0"]
         sim = pos["k"] * exp.step
+        init = pos.get("init_s", wall)
         info.update(status=status, message=message, wall_time_s=wall, steps=pos["k"], sim_time_s=sim,
                     rows=rec.rows_written, rtf=sim / wall if wall > 0 else None,
+                    init_time_s=init, stepping_rtf=sim / (wall - init) if wall > init else None,
                     close_problems=master.close_problems,
                     finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
         write_run_json(out / "run.json", info)
