@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 from typing import List, Optional, Sequence, Tuple
 
+from .native import preload
 from .errors import BadInput, OrchestratorError, SimulationFailed
 from .ssp_libcosim import write_csv
 from .ssp_ssd import PARAMETER_SET
@@ -51,6 +52,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--step", type=float, required=True)
     p.add_argument("--var", action="append", required=True, help="inst.var (repeatable)")
     args = p.parse_args(argv)
+    preload()   # native libraries from the main thread: the engine runs the FMUs on its threads
     try:
         cols, rows = run_ecos(args.system, args.stop_time, args.step, args.var)
     except OrchestratorError as exc:

@@ -23,6 +23,7 @@ import sys
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
+from .native import preload
 from .errors import BadInput, OrchestratorError, SimulationFailed
 
 NS_PER_S = 1_000_000_000
@@ -131,6 +132,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--step", type=float, help="step [s] (default: the SSD's OSP annotation)")
     p.add_argument("--var", action="append", help="inst.var to record (repeatable; default all Real outputs)")
     args = p.parse_args(argv)
+    preload()   # native libraries from the main thread: the engine runs the FMUs on its threads
     try:
         cols, rows = run_libcosim(args.system, args.stop_time, args.step, args.var)
     except OrchestratorError as exc:

@@ -24,22 +24,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, Optional, Sequence
 
+from ..native import preload
 from ..system import System
 
 _ONE_RUN = threading.Lock()
-#: third-party modules with native libraries that the FMUs use (imported by preload())
-PRELOAD = ("numpy", "scipy.interpolate", "scipy.optimize", "scipy.linalg", "scipy.special", "fmpy.fmi2")
-
-
-def preload() -> str:
-    """Import :data:`PRELOAD` (call from the process's main thread); returns the thread's name."""
-    import importlib
-    for name in PRELOAD:
-        try:
-            importlib.import_module(name)
-        except ImportError:
-            pass
-    return threading.current_thread().name
 
 
 try:
