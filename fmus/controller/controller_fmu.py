@@ -61,7 +61,7 @@ PARAMETERS = (
     ("k_zz", _NOM.k_zz, "nominal yaw radius of gyration [m]"),
     ("A11", _NOM.A11, "nominal surge added mass [kg]"),
     ("A22", _NOM.A22, "nominal sway added mass [kg]"),
-    ("A66", _NOM.A66, "nominal yaw added inertia [kg.m2]"),
+    ("A66", _NOM.A66, "nominal yaw added inertia [kg m^2]"),
     ("A26", _NOM.A26, "nominal sway-yaw added mass coupling [kg.m]"),
     ("b_u", _NOM.b_u, "nominal surge damping rate [1/s]"),
     ("b_v", _NOM.b_v, "nominal sway damping rate [1/s]"),

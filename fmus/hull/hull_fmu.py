@@ -23,7 +23,7 @@ STATE_DOC = ("north position of o", "east position of o", "down position of o", 
              "pitch angle", "yaw angle (heading)", "surge velocity", "sway velocity",
              "heave velocity", "roll rate", "pitch rate", "yaw rate")
 STATE_UNIT = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
-FORCE_UNIT = ("N", "N", "N", "N.m", "N.m", "N.m")
+FORCE_UNIT = ("N", "N", "N", "N m", "N m", "N m")
 SOURCES = {"env": "environment force (input)", "act": "actuator force (input)"}
 LOGGED = {"restoring": "restoring (buoyancy + weight) force", "radiation": "radiation memory force",
           "damping": "linear damping force"}

@@ -39,7 +39,7 @@ def test_model_description(fmu):
     assert all(v[n].type == "Boolean" for n in FLAGS)
     assert v["mode"].type == "String" and v["mode"].start == "closed_loop"
     assert all(sv.description and sv.description.rstrip().endswith("]") for sv in md.modelVariables)
-    assert v["T_pr"].unit == "N.m" and v["n_pr"].unit == "rad/s"
+    assert v["T_pr"].unit == "N m" and v["n_pr"].unit == "rad/s"
     root = ET.fromstring(zipfile.ZipFile(fmu).read("modelDescription.xml"))
     unknowns = root.findall("./ModelStructure/Outputs/Unknown")
     assert all(u.get("dependencies") is None for u in unknowns)   # direct feedthrough
