@@ -59,12 +59,9 @@ ROWS: List[Row] = [
         "follows D_T (same normalization, delta = 25 deg)."),
     Row("turning_circle", "lateral drift L_D [m]", "4.5", _m("turning_circle", "lateral_drift"), "{:.2f}",
         "within a factor 2 of 4.5 m", lambda v: 2.25 <= v <= 9.0,
-        "the paper does not define L_D; we measure the outward kick of o after the rudder is put over. It is set "
-        "by the yaw inertia the paper does not give: the turn rate needs a rudder side force of about "
-        "I_z b_r r / abs(x_r), which pushes the hull sideways. With k_zz = 0.25 L (ours) the kick is 22.6 m; "
-        "re-fitting the rudder area to the same D_T, k_zz = 15 m gives 3.2 m and 17 m gives 5.2 m, so the "
-        "paper's 4.5 m implies k_zz of about 0.165 L, well below a uniform box's 0.29 L: with k_zz = 16.5 m and "
-        "A_rud = 1.6 m^2 we get D_T 338.8 m, D_T' 2.42, L_D 4.50 m (docs/model.md)."),
+        "the paper does not define L_D; we measure the outward kick of o. It is set by the yaw inertia, "
+        "which the paper omits: with k_zz = 0.25 L (ours) the kick is 22.6 m; k_zz = 16.5 m with a 1.6 m^2 "
+        "rudder gives D_T 338.8 m, D_T' 2.42 and L_D 4.50 m (docs/model.md)."),
     Row("turning_circle", "circle centre drift per turn [m] (other reading of L_D)", "4.5",
         _m("turning_circle", "centre_drift_per_turn"), "{:.2f}", "within a factor 2 of 4.5 m",
         lambda v: 2.25 <= v <= 9.0,
