@@ -15,9 +15,8 @@ import sys
 from pathlib import Path
 from typing import List, Optional, Sequence, Tuple
 
-from .native import preload
-from .errors import BadInput, OrchestratorError, SimulationFailed
-from .ssp_libcosim import write_csv
+from .errors import BadInput, SimulationFailed
+from .ssp_libcosim import run_engine_to_csv
 from .ssp_ssd import PARAMETER_SET
 
 
@@ -51,15 +50,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--stop-time", type=float, required=True)
     p.add_argument("--step", type=float, required=True)
     p.add_argument("--var", action="append", required=True, help="inst.var (repeatable)")
-    args = p.parse_args(argv)
-    preload()   # native libraries from the main thread: the engine runs the FMUs on its threads
-    try:
-        cols, rows = run_ecos(args.system, args.stop_time, args.step, args.var)
-    except OrchestratorError as exc:
-        print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return exc.exit_code
-    write_csv(args.out, cols, rows)
-    return 0
+    return run_engine_to_csv(run_ecos, p.parse_args(argv))
 
 
 if __name__ == "__main__":

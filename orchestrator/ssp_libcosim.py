@@ -131,10 +131,18 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--stop-time", type=float, required=True, help="stop time [s]")
     p.add_argument("--step", type=float, help="step [s] (default: the SSD's OSP annotation)")
     p.add_argument("--var", action="append", help="inst.var to record (repeatable; default all Real outputs)")
-    args = p.parse_args(argv)
-    preload()   # native libraries from the main thread: the engine runs the FMUs on its threads
+    return run_engine_to_csv(run_libcosim, p.parse_args(argv))
+
+
+def run_engine_to_csv(run_engine, args) -> int:
+    """CLI body shared by the engine runners: ``run_engine(system, stop, step, vars)`` -> CSV file.
+
+    Native libraries are loaded from the main thread first (the engines run FMUs on their own
+    threads); a bad input or failed run prints one line and returns its exit code.
+    """
+    preload()
     try:
-        cols, rows = run_libcosim(args.system, args.stop_time, args.step, args.var)
+        cols, rows = run_engine(args.system, args.stop_time, args.step, args.var)
     except OrchestratorError as exc:
         print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
         return exc.exit_code
