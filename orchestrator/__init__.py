@@ -1,7 +1,12 @@
 """fmpy-based co-simulation master for the ship FMUs (docs/orchestrator.md).
 
-Public API: :func:`orchestrator.wiring.load_wiring`, :func:`orchestrator.runner.run`,
-:func:`orchestrator.build.ensure_built`; errors in :mod:`orchestrator.errors`.
+Public API: :func:`orchestrator.session.loading.load_wiring`, :func:`orchestrator.session.runner.run`,
+:func:`orchestrator.fmubuild.build.ensure_built`; errors in :mod:`orchestrator.core.errors`.
+
+Subpackages, each importing only those above it in this list: ``core`` (the master), ``formats``
+(wiring, SSP, OSP-IS), ``fmubuild`` (building FMUs), ``session`` (load + run a system), ``engines``
+(libcosim, Ecos), ``studies`` (report, metrics, plots, benches, reference loops), ``hydrodb``
+(database build tools), ``campaign`` (Dask), ``cli`` (the command line).
 
 BLAS threads default to one (before numpy is imported): the FMUs' linear algebra is made of small
 products for which a threaded BLAS costs more than it saves (measured on a shared 2-core machine:

@@ -1,6 +1,6 @@
 """``python -m orchestrator``: see :mod:`orchestrator.cli`."""
 import sys
 
-from .cli import main
+from orchestrator.cli import main
 
 sys.exit(main())

@@ -8,7 +8,7 @@ double-linked list", exit 134) - a destructor-order problem at process exit, not
 After the session the process therefore leaves with ``os._exit(exitstatus)``: the results and
 their exit status are final by then, and nothing native is torn down. The co-simulation CLI does
 not need this (20/20 clean exits measured); campaign workers and the engine runners load scipy
-from the main thread instead (orchestrator/native.py).
+from the main thread instead (orchestrator/engines/native.py).
 """
 import os
 import sys

@@ -6,13 +6,13 @@ docs/campaigns.md.
 """
 from __future__ import annotations
 
-from .cli import add_arguments, main
+from orchestrator.campaign.cli import add_arguments, main
 
 __all__ = ["add_arguments", "main", "run_campaign", "CampaignResult"]
 
 
 def __getattr__(name: str):
     if name in ("run_campaign", "CampaignResult"):
-        from . import sweep
+        from orchestrator.campaign import sweep
         return getattr(sweep, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

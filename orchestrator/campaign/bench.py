@@ -17,13 +17,13 @@ import time
 from pathlib import Path
 from typing import List, Tuple
 
-from ..build import REPO
+from orchestrator.fmubuild.build import REPO
 
 Row = Tuple[str, float, str]
 
 
 def _fixture_wiring(tmp: Path, steps: int) -> Path:
-    from ..build import build_script
+    from orchestrator.fmubuild.build import build_script
     fmus = {n: build_script(REPO / "tests" / "fixtures" / f"{n}_fmu.py", tmp / "fmus") for n in ("mass_a", "mass_b")}
     doc = {"name": "two_mass", "experiment": {"start": 0.0, "stop": steps * 1e-3, "step": 1e-3},
            "components": {"a": {"fmu": str(fmus["mass_a"]), "parameters": {"x1_init": 1.0}},
@@ -36,8 +36,8 @@ def _fixture_wiring(tmp: Path, steps: int) -> Path:
 
 def _campaign(tmp: Path, n_runs: int, stop: float, fixture_steps: int) -> Tuple[Path, str]:
     """(campaign file, label): the track scenario over seeds, or the fixture if it does not load."""
-    from ..errors import OrchestratorError
-    from ..wiring import load_wiring
+    from orchestrator.core.errors import OrchestratorError
+    from orchestrator.session.loading import load_wiring
     wiring, key, label = REPO / "ssp" / "track.json", "sea_state.wave_seed", f"track.json, {stop:g} s each"
     doc = {"experiment": {"stop": stop}, "metrics": ["rms_e_y", "maxabs(hull.theta)"]}
     try:
@@ -54,9 +54,9 @@ def _campaign(tmp: Path, n_runs: int, stop: float, fixture_steps: int) -> Tuple[
 def _serial(campaign: Path, out: Path) -> Tuple[float, float]:
     """(wall, CPU) time of the campaign's cases run one after another in this process (after a
     warm-up), each followed by its metrics as in a worker: the same work as the campaign's tasks."""
-    from ..runner import run
-    from .run_metrics import compute_metrics
-    from .sweep import prepare
+    from orchestrator.session.runner import run
+    from orchestrator.campaign.run_metrics import compute_metrics
+    from orchestrator.campaign.sweep import prepare
     p = prepare(campaign, out)
     exp = p.campaign.experiment
     run(p.system, out_dir=out / "warm", stop_time=exp.get("stop"), overrides=p.cases[0].overrides)
@@ -71,9 +71,9 @@ def _serial(campaign: Path, out: Path) -> Tuple[float, float]:
 
 def _parallel(campaign: Path, out: Path, workers: int) -> Tuple[float, float, float]:
     """(cluster start-up, campaign wall time on the warm cluster, CPU time of its tasks) [s]."""
-    from .summary import read_summary, to_float
-    from .execute import dask_client
-    from .sweep import run_campaign
+    from orchestrator.campaign.summary import read_summary, to_float
+    from orchestrator.campaign.execute import dask_client
+    from orchestrator.campaign.sweep import run_campaign
     t0 = time.perf_counter()
     with dask_client(workers) as client:
         client.wait_for_workers(workers)

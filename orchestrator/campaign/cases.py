@@ -19,17 +19,17 @@ from typing import Any, Dict, List, Sequence, Tuple
 
 import numpy as np
 
-from ..errors import BadInput
-from ..runner import apply_overrides
-from ..system import System
-from .spec import Campaign, Sweep
+from orchestrator.core.errors import BadInput
+from orchestrator.session.runner import apply_overrides
+from orchestrator.core.system import System
+from orchestrator.campaign.spec import Campaign, Sweep
 
 
 @dataclass(frozen=True)
 class Case:
     case_id: str
     values: Dict[str, Any]        # campaign key -> value (as written: degrees for _deg keys)
-    overrides: Dict[str, Any]     # "inst.var" -> value, for orchestrator.runner.run
+    overrides: Dict[str, Any]     # "inst.var" -> value, for orchestrator.session.runner.run
 
 
 def draw(sweep: Sweep, n: int) -> Tuple[Any, ...]:

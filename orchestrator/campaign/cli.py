@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-from ..errors import BadInput, Interrupted
+from orchestrator.core.errors import BadInput, Interrupted
 
 
 def add_arguments(p) -> None:
@@ -22,7 +22,7 @@ def add_arguments(p) -> None:
 
 
 def main(args) -> int:
-    from .sweep import run_campaign
+    from orchestrator.campaign.sweep import run_campaign
     if args.workers is not None and args.workers < 1:
         raise BadInput(f"--workers {args.workers}: must be >= 1")
     try:

@@ -17,9 +17,9 @@ import os
 import sys
 from typing import Any, Callable, Dict, Iterator, List, Optional
 
-from ..errors import BadInput
-from ..system import System
-from .worker import IgnoreInterruptPlugin, PreloadPlugin, Task, run_case
+from orchestrator.core.errors import BadInput
+from orchestrator.core.system import System
+from orchestrator.campaign.worker import IgnoreInterruptPlugin, PreloadPlugin, Task, run_case
 
 
 @contextlib.contextmanager

@@ -16,9 +16,9 @@ from typing import Dict, List, Sequence
 
 import numpy as np
 
-from ..system import System
-from .run_metrics import metric_unit
-from .summary import read_summary, to_float
+from orchestrator.core.system import System
+from orchestrator.campaign.run_metrics import metric_unit
+from orchestrator.campaign.summary import read_summary, to_float
 
 
 def param_unit(system: System, key: str) -> str:

@@ -14,10 +14,10 @@ import json
 from pathlib import Path
 from typing import Any, Dict, Optional, Sequence
 
-from ..system import System
-from .cases import Case
-from .summary import fmt
-from .worker import metrics_of_run
+from orchestrator.core.system import System
+from orchestrator.campaign.cases import Case
+from orchestrator.campaign.summary import fmt
+from orchestrator.campaign.worker import metrics_of_run
 
 
 def expected_run(system: System, experiment: Dict[str, Any]) -> Dict[str, Any]:

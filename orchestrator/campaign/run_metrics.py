@@ -1,7 +1,7 @@
-"""The metrics of one run: the scenario's (orchestrator.scenario_metrics) and column statistics.
+"""The metrics of one run: the scenario's (orchestrator.studies.scenario_metrics) and column statistics.
 
 Scenario metrics are those of the report, computed by
-:func:`orchestrator.scenario_metrics.scenario_metrics` from the run's folder (it reads the applied
+:func:`orchestrator.studies.scenario_metrics.scenario_metrics` from the run's folder (it reads the applied
 parameters, overrides included, from run.json): turning circle when the ``controller`` is in mode
 ``turning_circle``, track keeping for any other ``controller`` (6-DOF hulls add heave/roll/pitch
 statistics), none without a controller. The names a campaign may ask for are checked here against
@@ -18,8 +18,8 @@ from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..errors import BadInput
-from ..system import System
+from orchestrator.core.errors import BadInput
+from orchestrator.core.system import System
 
 TURNING: Dict[str, str] = {"advance": "m", "transfer": "m", "tactical_diameter": "m", "DT_prime": "-",
                            "lateral_drift": "m", "steady_diameter": "m", "t90": "s", "t180": "s",
@@ -102,11 +102,11 @@ def compute_metrics(out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]
     stats = {n: STAT.match(n) for n in names}
     scen: Dict[str, Optional[float]] = {}
     if not all(stats.values()):
-        from ..scenario_metrics import scenario_metrics
+        from orchestrator.studies.scenario_metrics import scenario_metrics
         scen = scenario_metrics(out_dir)
     d: Dict[str, np.ndarray] = {}
     if any(stats.values()):
-        from ..results import read_csv
+        from orchestrator.core.results import read_csv
         d = read_csv(Path(out_dir) / "results.csv")
     out: Dict[str, Optional[float]] = {}
     for name, m in stats.items():

@@ -3,7 +3,7 @@
 :func:`load_campaign` parses the JSON (NaN/Infinity rejected), validates it against the schema and
 checks what a schema cannot say (a range with ``num = 1`` needs ``start == stop``, ``low <= high``,
 zip needs equal lengths, ``runs > 1`` needs a random parameter). Every failure is a
-:class:`~orchestrator.errors.BadInput` whose message starts with the file and the entry.
+:class:`~orchestrator.core.errors.BadInput` whose message starts with the file and the entry.
 The base wiring file is not opened here: :mod:`orchestrator.campaign.cases` checks the cases
 against the loaded system.
 """
@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
-from ..errors import BadInput
-from .. import wiring
-from ..wiring import parse_json
+from orchestrator.core.errors import BadInput
+from orchestrator.formats import wiring
+from orchestrator.formats.wiring import parse_json
 
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "ssp" / "campaign.schema.json"
 _SCHEMA: Optional[dict] = None

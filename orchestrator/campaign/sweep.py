@@ -2,7 +2,7 @@
 
 Steps: read the campaign file, load the base wiring file once on the client (building missing or
 stale FMUs here, not on every worker), check the experiment changes, the metrics and every case
-against the system (bad input: :class:`~orchestrator.errors.BadInput` naming the campaign file and
+against the system (bad input: :class:`~orchestrator.core.errors.BadInput` naming the campaign file and
 entry), skip finished cases (:mod:`orchestrator.campaign.resume`), run the rest on Dask, write
 ``summary.csv`` as runs finish and the distribution plots at the end.
 
@@ -17,17 +17,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
-from ..errors import BadInput
-from ..runner import apply_overrides
-from ..system import Experiment, System
-from ..wiring import check_experiment, load_wiring
-from .cases import Case, expand
-from .execute import dask_client, run_tasks
-from .resume import expected_run, finished_row
-from .run_metrics import check_metrics
-from .spec import Campaign, load_campaign
-from .summary import SummaryWriter, read_summary
-from .worker import Task
+from orchestrator.core.errors import BadInput
+from orchestrator.session.runner import apply_overrides
+from orchestrator.core.system import Experiment, System
+from orchestrator.formats.wiring import check_experiment
+from orchestrator.session.loading import load_wiring
+from orchestrator.campaign.cases import Case, expand
+from orchestrator.campaign.execute import dask_client, run_tasks
+from orchestrator.campaign.resume import expected_run, finished_row
+from orchestrator.campaign.run_metrics import check_metrics
+from orchestrator.campaign.spec import Campaign, load_campaign
+from orchestrator.campaign.summary import SummaryWriter, read_summary
+from orchestrator.campaign.worker import Task
 
 
 @dataclass
@@ -123,6 +124,6 @@ def run_campaign(campaign_path, out_dir=None, workers: Optional[int] = None,
     failed = [cid for cid, r in writer.rows.items() if r["status"] != "ok"]
     result = CampaignResult(p.out_dir, writer.path, len(p.cases), len(tasks), len(done), failed)
     if plots:
-        from .figures import plot_campaign
+        from orchestrator.campaign.figures import plot_campaign
         result.plots = plot_campaign(p, writer.path)
     return result

@@ -4,7 +4,7 @@ pythonfmu runs every FMU in the interpreter of the host process, and all pythonf
 share ``sys.modules`` (docs fmi-notes.md): two runs must never overlap in one process. Workers are
 started with one thread (``threads_per_worker=1``); :data:`_ONE_RUN` also serializes runs if a worker
 was started with more threads. Each run creates, initializes and frees its own FMU instances
-(:func:`orchestrator.runner.run`), so runs in one worker process follow each other cleanly.
+(:func:`orchestrator.session.runner.run`), so runs in one worker process follow each other cleanly.
 
 The task never raises: any failure comes back as a row with ``status`` "failed" and the error.
 
@@ -24,8 +24,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, Optional, Sequence
 
-from ..native import preload
-from ..system import System
+from orchestrator.engines.native import preload
+from orchestrator.core.system import System
 
 _ONE_RUN = threading.Lock()
 
@@ -70,15 +70,15 @@ class Task:
 
 def metrics_of_run(out_dir, names: Sequence[str]) -> Dict[str, Optional[float]]:
     """Metrics of a finished run from its folder (results.csv, run.json with the applied parameters)."""
-    from .run_metrics import compute_metrics
+    from orchestrator.campaign.run_metrics import compute_metrics
     return compute_metrics(out_dir, names)
 
 
 def _simulate(task: Task, system: System) -> Dict[str, Any]:
-    from ..runner import run
+    from orchestrator.session.runner import run
     exp = task.experiment
     result = run(system, out_dir=task.out_dir, stop_time=exp.get("stop"), step=exp.get("step"),
-                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=False)
+                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=None)
     row: Dict[str, Any] = {"status": result.status, "error": " ".join(result.message.split()),
                            "sim_wall_time_s": result.wall_time}
     if result.status == "ok":

@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.build import ensure_built
-from orchestrator.units import unit_of
+from orchestrator.fmubuild.build import ensure_built
+from orchestrator.core.units import unit_of
 
 REPO = Path(__file__).resolve().parents[2]
 NAMES = ("hull", "environment", "propulsion", "controller")

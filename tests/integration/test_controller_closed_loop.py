@@ -9,8 +9,8 @@ stalls at low speed), |s_i| < 0.75 Phi_i afterwards.
 import numpy as np
 import pytest
 
-from orchestrator.results import read_csv
-from orchestrator.runner import run
+from orchestrator.core.results import read_csv
+from orchestrator.session.runner import run
 
 PHI = np.array([0.1, 0.1, 0.01])
 

@@ -12,7 +12,7 @@ from fmpy import read_model_description, simulate_fmu  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
 from fmus.controller.core import ControllerCore, ControllerParams  # noqa: E402
-from orchestrator.build import ensure_built  # noqa: E402
+from orchestrator.fmubuild.build import ensure_built  # noqa: E402
 
 INPUTS = ("x", "y", "psi", "u", "v", "r")
 OUTPUTS = ("F_th_cmd", "F_sway_cmd", "f_L_cmd", "delta_cmd", "e_x", "e_y", "e_psi", "s_1", "s_2",

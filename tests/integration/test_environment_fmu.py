@@ -12,7 +12,7 @@ from fmpy.validation import validate_fmu  # noqa: E402
 from fmus.common.seastate import SeaState, SeaStateParams  # noqa: E402
 from fmus.environment.current import CurrentModel, CurrentParams  # noqa: E402
 from fmus.environment.wind import WindModel, WindParams  # noqa: E402
-from orchestrator.build import ensure_built  # noqa: E402
+from orchestrator.fmubuild.build import ensure_built  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -11,7 +11,7 @@ from fmus.hull.model import HullModel
 from fmus.hull.params import HullParams
 from fmus.hull.radiation import load_hydro
 
-build = pytest.importorskip("orchestrator.build")
+build = pytest.importorskip("orchestrator.fmubuild.build")
 H = 0.05
 
 
@@ -70,7 +70,7 @@ def test_fmu_real_time_factor_at_least_50(fmu_path):
     """Performance target (issue 4): 100 s of 6-DOF in the paper's sea in < 2 s wall time.
 
     Wall-clock: fails on a heavily shared machine; docs/hull.md section 8 has the numbers."""
-    from fmus.hull.bench import fmu_rtf
+    from orchestrator.studies.hull_bench import fmu_rtf
     assert fmu_rtf(100.0) >= 50.0
 
 

@@ -13,7 +13,7 @@ from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
 from fmus.propulsion.actuators import Commands, PropulsionModel, PropulsionParams  # noqa: E402
-from orchestrator.build import ensure_built  # noqa: E402
+from orchestrator.fmubuild.build import ensure_built  # noqa: E402
 
 INPUTS = ("F_th_cmd", "F_sway_cmd", "f_L_cmd", "delta_cmd", "u", "v", "r")
 LOADS = ("X_act", "Y_act", "Z_act", "K_act", "M_act", "N_act")

@@ -1,6 +1,6 @@
 """The exported SSP in Ecos (ecospy, a second independent engine) agrees with our master (Jacobi).
 
-Ecos runs in a subprocess (orchestrator.ssp_ecos). Ecos advances its clock by adding h each step
+Ecos runs in a subprocess (orchestrator.engines.ecos). Ecos advances its clock by adding h each step
 (its time after 100 steps differs from 100 h by ~1e-14 s), so agreement is not bit-exact in
 general; measured: 0 on the fixtures, 2.5e-15 of the signal on track_3dof over 5 s. Bounds: 1e-12
 on the fixtures, the issue's 1e-9 on the ship. FMUs are the plain builds (the fixtures via
@@ -20,20 +20,21 @@ except Exception as exc:  # noqa: BLE001 - ImportError, or OSError from the C li
     pytest.skip(f"ecospy not usable ({type(exc).__name__}: {exc}); pip install ecospy==0.7.2 and "
                 "apt-get install libtbb12", allow_module_level=True)
 
-from orchestrator.runner import run  # noqa: E402
-from orchestrator.ssp_crosscheck import read_csv  # noqa: E402
-from orchestrator.ssp_export import export_ssp  # noqa: E402
-from orchestrator.ssp_fixtures import two_mass_wiring  # noqa: E402
-from orchestrator.ssp_import import load_ssp  # noqa: E402
+from orchestrator.session.runner import run  # noqa: E402
+from orchestrator.engines.crosscheck import read_csv  # noqa: E402
+from orchestrator.formats.ssp_export import export_ssp
+from orchestrator.session.loading import load_wiring  # noqa: E402
+from orchestrator.fmubuild.fixtures import two_mass_wiring  # noqa: E402
+from orchestrator.formats.ssp_import import load_ssp  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 
 
 def _ecos_vs_ours(wiring: Path, tmp_path: Path, variables, stop: float, bound: float):
-    ssp = export_ssp(wiring, tmp_path / "system.ssp")
+    ssp = export_ssp(load_wiring(wiring), tmp_path / "system.ssp")
     system = load_ssp(ssp)
     h = system.experiment.step
-    cmd = [sys.executable, "-m", "orchestrator.ssp_ecos", str(ssp), "--out", str(tmp_path / "ecos.csv"),
+    cmd = [sys.executable, "-m", "orchestrator.engines.ecos", str(ssp), "--out", str(tmp_path / "ecos.csv"),
            "--stop-time", repr(stop), "--step", repr(h)] + [a for v in variables for a in ("--var", v)]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]

@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 from lxml import etree
 
-from orchestrator.ssp_export import export_ssp
-from orchestrator.ssp_import import load_ssp
-from orchestrator.ssp_xml import NS
-from orchestrator.wiring import load_wiring
+from orchestrator.formats.ssp_export import export_ssp
+from orchestrator.formats.ssp_import import load_ssp
+from orchestrator.formats.ssp_xml import NS
+from orchestrator.session.loading import load_wiring
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = Path(__import__("fmpy").__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
@@ -27,7 +27,7 @@ def exported(request, tmp_path_factory):
         pytest.skip(f"FMU scripts not written yet: {', '.join(missing)}")
     wiring = REPO / "ssp" / request.param
     out = tmp_path_factory.mktemp("ship_export") / f"{wiring.stem}.ssp"
-    return wiring, export_ssp(wiring, out)
+    return wiring, export_ssp(load_wiring(wiring), out)
 
 
 def test_ssd_is_valid_ssp_1_0(exported):
@@ -68,7 +68,7 @@ def test_hull_and_environment_get_the_same_sea_state_in_radians(exported):
 def test_running_the_exported_system_reproduces_the_wiring_file(exported, tmp_path):
     # same FMUs, parameters, connections and algorithm in the same master: bit-identical results
     import numpy as np
-    from orchestrator.runner import run
+    from orchestrator.session.runner import run
     wiring, archive = exported
     a = run(wiring, out_dir=tmp_path / "json", stop_time=0.5)
     b = run(archive, out_dir=tmp_path / "ssp", stop_time=0.5)

@@ -1,6 +1,6 @@
 """The same exported SSP system in OSP's libcosim and in our master (Jacobi): same trajectory.
 
-libcosim always runs in a subprocess (orchestrator.ssp_libcosim), so a libcosimpy segfault fails a
+libcosim always runs in a subprocess (orchestrator.engines.libcosim), so a libcosimpy segfault fails a
 test instead of killing pytest.
 
 Tolerances: with FMUs that see the same inputs, the only difference left between the engines is
@@ -14,8 +14,8 @@ Initialization: libcosim propagates initial values by reading outputs in initial
 master by exiting initialization in dependency order. Both start the first step from the same
 inputs because ShipSlave computes the outputs read in initialization mode from the parameters and
 inputs set so far (FMI 2.0 semantics). The cross-checks therefore use the plain builds: the
-fixtures via orchestrator.ssp_fixtures (build_script), the ship straight from the wiring files in
-ssp/ (FMUs built by orchestrator.build.ensure_built).
+fixtures via orchestrator.fmubuild.fixtures (build_script), the ship straight from the wiring files in
+ssp/ (FMUs built by orchestrator.fmubuild.build.ensure_built).
 """
 import json
 import subprocess
@@ -27,10 +27,11 @@ import pytest
 
 pytest.importorskip("libcosimpy", reason="libcosimpy is not installed (pip install libcosimpy==0.0.6)")
 
-from orchestrator.errors import SimulationFailed  # noqa: E402
-from orchestrator.ssp_crosscheck import crosscheck, read_csv, run_libcosim_subprocess  # noqa: E402
-from orchestrator.ssp_export import export_ssp  # noqa: E402
-from orchestrator.ssp_fixtures import two_mass_wiring  # noqa: E402
+from orchestrator.core.errors import SimulationFailed  # noqa: E402
+from orchestrator.engines.crosscheck import crosscheck, read_csv, run_libcosim_subprocess  # noqa: E402
+from orchestrator.formats.ssp_export import export_ssp
+from orchestrator.session.loading import load_wiring  # noqa: E402
+from orchestrator.fmubuild.fixtures import two_mass_wiring  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE_VARS = ("a.x1", "a.v1", "b.x2", "b.F_c")
@@ -57,8 +58,8 @@ def test_fixture_system_agrees_with_libcosim(fixture_wiring, tmp_path):
 
 
 def test_ssv_parameter_files_give_the_same_libcosim_run(fixture_wiring, tmp_path):
-    inline = export_ssp(fixture_wiring, tmp_path / "inline.ssp")
-    files = export_ssp(fixture_wiring, tmp_path / "files.ssp", ssv=True)
+    inline = export_ssp(load_wiring(fixture_wiring), tmp_path / "inline.ssp")
+    files = export_ssp(load_wiring(fixture_wiring), tmp_path / "files.ssp", ssv=True)
     for ssp in (inline, files):
         run_libcosim_subprocess(ssp, tmp_path / f"{ssp.stem}.csv", 1.0, FIXTURE_VARS)
     a, b = read_csv(tmp_path / "inline.csv"), read_csv(tmp_path / "files.csv")
@@ -70,12 +71,12 @@ def test_ssv_parameter_files_give_the_same_libcosim_run(fixture_wiring, tmp_path
 
 
 def test_ssd_without_a_step_is_refused_before_libcosim_segfaults(fixture_wiring, tmp_path):
-    folder = export_ssp(fixture_wiring, tmp_path / "noann")
+    folder = export_ssp(load_wiring(fixture_wiring), tmp_path / "noann")
     ssd = folder / "SystemStructure.ssd"
     text = ssd.read_text()
     start = text.index("<ssd:Annotations>")
     ssd.write_text(text[:start] + text[text.index("</ssd:Annotations>") + len("</ssd:Annotations>"):])
-    r = subprocess.run([sys.executable, "-m", "orchestrator.ssp_libcosim", str(folder), "--out",
+    r = subprocess.run([sys.executable, "-m", "orchestrator.engines.libcosim", str(folder), "--out",
                         str(tmp_path / "x.csv"), "--stop-time", "0.1"], capture_output=True, text=True,
                        cwd=REPO, timeout=120)
     assert r.returncode == 2 and "FixedStepAlgorithm" in r.stderr
@@ -137,7 +138,7 @@ def test_track_3dof_plain_builds_agree_with_libcosim(tmp_path):
 
 def test_crosscheck_command_exit_codes(fixture_wiring, tmp_path):
     def cli(*extra):
-        return subprocess.run([sys.executable, "-m", "orchestrator.ssp_crosscheck", str(fixture_wiring),
+        return subprocess.run([sys.executable, "-m", "orchestrator.engines.crosscheck", str(fixture_wiring),
                                "--stop-time", "1", *extra], capture_output=True, text=True, cwd=REPO, timeout=300)
     ok = cli("--var", "a.x1")
     assert ok.returncode == 0 and ok.stdout.strip().endswith("OK: rtol 1e-09, atol 1e-12"), ok.stdout + ok.stderr

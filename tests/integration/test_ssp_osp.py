@@ -11,13 +11,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.build import ensure_built
-from orchestrator.model import read_model
-from orchestrator.osp import NS_MD, NS_SS, group_connections, variable_groups, write_osp_model_description
-from orchestrator.ssp_crosscheck import read_csv, run_libcosim_subprocess
-from orchestrator.ssp_export import export_ssp
-from orchestrator.ssp_fixtures import two_mass_wiring
-from orchestrator.wiring import load_wiring
+from orchestrator.fmubuild.build import ensure_built
+from orchestrator.core.model import read_model
+from orchestrator.formats.osp import NS_MD, NS_SS, group_connections, variable_groups, write_osp_model_description
+from orchestrator.engines.crosscheck import read_csv, run_libcosim_subprocess
+from orchestrator.formats.ssp_export import export_ssp
+from orchestrator.fmubuild.fixtures import two_mass_wiring
+from orchestrator.session.loading import load_wiring
 
 REPO = Path(__file__).resolve().parents[2]
 M = {"m": NS_MD}
@@ -96,7 +96,7 @@ def _osp_vs_ssp(folder: Path, tmp_path: Path, variables, stop: float):
 def test_libcosim_runs_the_osp_system_structure_of_the_fixtures(tmp_path):
     pytest.importorskip("libcosimpy")
     wiring = two_mass_wiring(tmp_path / "w")
-    folder = export_ssp(wiring, tmp_path / "sys", osp=True)
+    folder = export_ssp(load_wiring(wiring), tmp_path / "sys", osp=True)
     root = _osp_vs_ssp(folder, tmp_path, ("a.x1", "b.x2", "a.F_c"), 1.0)
     lt = root.find(f"{{{NS_SS}}}Functions/{{{NS_SS}}}LinearTransformation")
     assert (lt.get("factor"), lt.get("offset")) == ("0.5", "0.1")
@@ -106,14 +106,12 @@ def test_libcosim_runs_the_osp_system_structure_of_track_3dof(tmp_path):
     pytest.importorskip("libcosimpy")
     for name in ("hull", "environment", "propulsion", "controller"):
         _built(name)
-    folder = export_ssp(REPO / "ssp" / "track_3dof.json", tmp_path / "sys", osp=True)
+    folder = export_ssp(load_wiring(REPO / "ssp" / "track_3dof.json"), tmp_path / "sys", osp=True)
     assert (folder / "resources" / "Hull_OspModelDescription.xml").is_file()
     root = _osp_vs_ssp(folder, tmp_path, ("hull.x", "hull.y", "hull.psi", "hull.X_act", "hull.N_env"), 1.0)
     assert len(root.findall(f".//{{{NS_SS}}}VariableGroupConnection")) == 4
 
 
-@pytest.mark.skipif("write_osp_model_description" not in (REPO / "orchestrator" / "build.py").read_text(),
-                    reason="orchestrator/build.py does not call osp.write_osp_model_description yet")
 def test_build_writes_the_model_description_beside_each_fmu():
     for name in ("hull", "environment", "propulsion", "controller"):
         fmu = _built(name)

@@ -10,7 +10,7 @@ FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
 @pytest.fixture(scope="session")
 def fixture_fmus(tmp_path_factory):
     """{"mass_a": Path, "mass_b": Path, "trivial": Path} built into a session tmp dir."""
-    from orchestrator.build import build_script
+    from orchestrator.fmubuild.build import build_script
     out = tmp_path_factory.mktemp("fixture_fmus")
     return {p.stem[:-4]: build_script(p, out) for p in sorted(FIXTURES.glob("*_fmu.py"))}
 

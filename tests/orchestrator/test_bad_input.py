@@ -143,7 +143,7 @@ def test_missing_wiring_file(tmp_path, capsys):
 
 
 def test_deg_suffix_converts_to_radians(two_mass):
-    from orchestrator.wiring import load_wiring
+    from orchestrator.session.loading import load_wiring
     path = two_mass()
     doc = json.loads(path.read_text())
     doc["components"]["a"]["parameters"] = {"x1_init_deg": 30}

@@ -2,7 +2,7 @@
 the 2-core machine is shared, so a threshold would make the test flaky)."""
 import math
 
-from orchestrator.bench import master_benchmarks
+from orchestrator.studies.bench import master_benchmarks
 
 
 def test_master_benchmark_rows():
@@ -15,7 +15,7 @@ def test_master_benchmark_rows():
 
 
 def test_registered_and_discovered_groups(monkeypatch, capsys):
-    from orchestrator import bench
+    from orchestrator.studies import bench
     monkeypatch.setattr(bench, "_REGISTRY", [])
 
     @bench.register

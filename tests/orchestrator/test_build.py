@@ -6,10 +6,10 @@ import pytest
 from defusedxml.ElementTree import fromstring
 from fmpy.validation import validate_fmu
 
-from orchestrator import build
-from orchestrator.errors import BadInput
-from orchestrator.model import read_model
-from orchestrator.units import base_unit, unit_of
+from orchestrator.fmubuild import build
+from orchestrator.core.errors import BadInput
+from orchestrator.core.model import read_model
+from orchestrator.core.units import base_unit, unit_of
 
 FIXTURES = build.REPO / "tests" / "fixtures"
 

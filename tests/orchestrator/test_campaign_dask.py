@@ -16,8 +16,8 @@ from orchestrator.campaign.cases import expand
 from orchestrator.campaign.run_metrics import compute_metrics
 from orchestrator.campaign.spec import load_campaign
 from orchestrator.cli import main as cli_main
-from orchestrator.runner import run
-from orchestrator.wiring import load_wiring
+from orchestrator.session.runner import run
+from orchestrator.session.loading import load_wiring
 
 METRICS = ["final(a.x1)", "maxabs(b.F_c)", "rms(b.x2)", "min(a.v1)"]
 

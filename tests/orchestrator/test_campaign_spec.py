@@ -10,11 +10,11 @@ from orchestrator.campaign.cases import case_values, expand
 from orchestrator.campaign.run_metrics import check_metrics, compute_metrics
 from orchestrator.campaign.spec import load_campaign
 from orchestrator.cli import main as cli_main
-from orchestrator.errors import BadInput
-from orchestrator.metrics import tracking_metrics
-from orchestrator.model import ModelInfo, Variable
-from orchestrator.system import Component, Experiment, System
-from orchestrator.wiring import load_wiring
+from orchestrator.core.errors import BadInput
+from orchestrator.studies.metrics import tracking_metrics
+from orchestrator.core.model import ModelInfo, Variable
+from orchestrator.core.system import Component, Experiment, System
+from orchestrator.session.loading import load_wiring
 
 
 @pytest.fixture(scope="module")
@@ -125,8 +125,8 @@ def test_metric_names_follow_the_scenario():
 
 
 def test_tracking_metrics_use_the_runs_applied_boundary_layers(tmp_path):
-    """Scenario metrics are orchestrator.scenario_metrics' with run.json's applied parameters."""
-    from orchestrator.scenario_metrics import scenario_metrics
+    """Scenario metrics are orchestrator.studies.scenario_metrics' with run.json's applied parameters."""
+    from orchestrator.studies.scenario_metrics import scenario_metrics
     t = np.linspace(0.0, 10.0, 1001)
     decay = {"e_x": 0.05, "e_y": 0.5, "e_psi": 0.02, "s_1": 0.05, "s_2": 0.5, "s_3": 0.002}
     cols = {"time": t, **{f"controller.{k}": a * np.exp(-t) for k, a in decay.items()},
@@ -155,9 +155,9 @@ def _fake_run(path, ctrl, cols):
 
 
 def test_metric_tables_list_what_scenario_metrics_returns(tmp_path):
-    """The campaign checks names before any run: its tables must match orchestrator.scenario_metrics."""
+    """The campaign checks names before any run: its tables must match orchestrator.studies.scenario_metrics."""
     from orchestrator.campaign.run_metrics import MOTIONS, TRACKING, TURNING
-    from orchestrator.scenario_metrics import scenario_metrics
+    from orchestrator.studies.scenario_metrics import scenario_metrics
     t = np.linspace(0.0, 30.0, 301)
     hull = {"hull.x": 5 * t, "hull.y": 0 * t, "hull.psi": 0.2 * t, "hull.u": 0 * t + 5,
             "hull.z": np.sin(t), "hull.phi": 0.1 * np.sin(t), "hull.theta": 0.1 * np.cos(t)}

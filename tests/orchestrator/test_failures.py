@@ -8,8 +8,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from orchestrator.cli import main
-from orchestrator.master import Master
-from orchestrator.results import read_csv, read_run
+from orchestrator.core.master import Master
+from orchestrator.core.results import read_csv, read_run
 
 H = 0.01
 
@@ -82,7 +82,7 @@ def test_interrupt(two_mass, tmp_path, capsys, monkeypatch):
 def test_every_instance_freed_on_failure(two_mass, monkeypatch):
     """terminate/freeInstance are called for both instances when one fails (try/finally)."""
     from fmpy.fmi2 import FMU2Slave
-    from orchestrator.runner import run
+    from orchestrator.session.runner import run
     freed = []
     real = FMU2Slave.freeInstance
     monkeypatch.setattr(FMU2Slave, "freeInstance", lambda self: (freed.append(self.instanceName), real(self)))
@@ -92,7 +92,7 @@ def test_every_instance_freed_on_failure(two_mass, monkeypatch):
 
 
 def test_run_json_contents(two_mass, tmp_path):
-    from orchestrator.runner import run
+    from orchestrator.session.runner import run
     r = run(two_mass(), out_dir=tmp_path / "o", decimate=10)
     info = json.loads(r.run_json.read_text())
     assert info["status"] == "ok" and info["steps"] == 100 and info["rows"] == 11

@@ -3,10 +3,10 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator.errors import BadInput
-from orchestrator.graph import plan
-from orchestrator.model import ModelInfo, Variable
-from orchestrator.system import Component, Connection, Experiment, System
+from orchestrator.core.errors import BadInput
+from orchestrator.core.graph import plan
+from orchestrator.core.model import ModelInfo, Variable
+from orchestrator.core.system import Component, Connection, Experiment, System
 
 
 def model(inputs, outputs):

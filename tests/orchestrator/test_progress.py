@@ -1,6 +1,6 @@
 """Progress bar: simulated time and real-time factor on a terminal, silent otherwise."""
-from orchestrator.progress import Progress
-from orchestrator.runner import run
+from orchestrator.core.progress import Progress
+from orchestrator.session.runner import run
 
 
 def test_bar_shows_sim_time_and_rtf(capsys):

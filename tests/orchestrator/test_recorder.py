@@ -4,8 +4,8 @@ import time
 import numpy as np
 from numpy.testing import assert_allclose
 
-from orchestrator.recorder import CsvRecorder
-from orchestrator.results import read_csv
+from orchestrator.core.recorder import CsvRecorder
+from orchestrator.core.results import read_csv
 
 
 def test_rows_flushed_within_a_second(tmp_path):

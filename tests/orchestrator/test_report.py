@@ -1,5 +1,5 @@
 """The report table: one row per comparison, agreement by the stated criterion, a reason when not."""
-from orchestrator.report import ROWS, existing_metrics, table
+from orchestrator.studies.report import ROWS, existing_metrics, table
 
 
 def _cells(md):

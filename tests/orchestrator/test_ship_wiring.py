@@ -4,9 +4,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.results import read_csv, read_run
-from orchestrator.runner import run
-from orchestrator.wiring import load_wiring
+from orchestrator.core.results import read_csv, read_run
+from orchestrator.session.runner import run
+from orchestrator.session.loading import load_wiring
 
 SSP = Path(__file__).resolve().parents[2] / "ssp"
 SHIPPED = sorted(p for p in SSP.glob("*.json")             # wiring files, not schemas/campaigns

@@ -1,4 +1,4 @@
-"""SSP 1.0 export of a wiring file (orchestrator.ssp_export) on the two-mass fixture FMUs."""
+"""SSP 1.0 export of a wiring file (orchestrator.formats.ssp_export) on the two-mass fixture FMUs."""
 import json
 import math
 import os
@@ -10,9 +10,10 @@ from pathlib import Path
 import pytest
 from lxml import etree
 
-from orchestrator.ssp_export import export_ssp
-from orchestrator.ssp_fixtures import two_mass_wiring
-from orchestrator.ssp_xml import NS
+from orchestrator.formats.ssp_export import export_ssp
+from orchestrator.session.loading import load_wiring
+from orchestrator.fmubuild.fixtures import two_mass_wiring
+from orchestrator.formats.ssp_xml import NS
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA_DIR = Path(__import__("fmpy").__file__).parent / "ssp" / "schema"
@@ -26,7 +27,7 @@ def wiring(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def archive(wiring):
-    return export_ssp(wiring, wiring.parent / "two_mass.ssp")
+    return export_ssp(load_wiring(wiring), wiring.parent / "two_mass.ssp")
 
 
 def ssd_of(archive: Path) -> etree._Element:
@@ -109,13 +110,13 @@ def test_degrees_are_exported_in_radians(wiring, tmp_path):
     doc["components"]["a"]["parameters"] = {"x1_init_deg": 30.0}
     path = wiring.parent / "deg.json"
     path.write_text(json.dumps(doc))
-    comp = ssd_of(export_ssp(path, tmp_path / "deg.ssp")).find(".//ssd:Component[@name='a']", P)
+    comp = ssd_of(export_ssp(load_wiring(path), tmp_path / "deg.ssp")).find(".//ssd:Component[@name='a']", P)
     value = _parameters(comp)["x1_init"]
     assert value == ("Real", repr(math.radians(30.0)))
 
 
 def test_ssv_files_validate_and_are_referenced(wiring, tmp_path):
-    out = export_ssp(wiring, tmp_path / "unpacked", ssv=True)
+    out = export_ssp(load_wiring(wiring), tmp_path / "unpacked", ssv=True)
     root = etree.parse(str(out / "SystemStructure.ssd")).getroot()
     binding = root.find(".//ssd:Component[@name='b']/ssd:ParameterBindings/ssd:ParameterBinding", P)
     assert binding.get("source") == "parameters/b.ssv"
@@ -148,7 +149,7 @@ def test_cli_export_of_a_bad_wiring_file_exits_2_with_one_line(tmp_path):
 
 
 def test_osp_option_adds_the_osp_files(wiring, tmp_path):
-    with zipfile.ZipFile(export_ssp(wiring, tmp_path / "osp.ssp", osp=True)) as z:
+    with zipfile.ZipFile(export_ssp(load_wiring(wiring), tmp_path / "osp.ssp", osp=True)) as z:
         names = set(z.namelist())
         structure = etree.fromstring(z.read("OspSystemStructure.xml"))
     assert {"OspSystemStructure.xml", "resources/MassA_OspModelDescription.xml",
@@ -164,6 +165,6 @@ def test_system_name_becomes_an_ssp_identifier(wiring, tmp_path):
     doc["name"] = "two-mass.v2"
     path = wiring.parent / "named.json"
     path.write_text(json.dumps(doc))
-    root = ssd_of(export_ssp(path, tmp_path / "named.ssp"))
+    root = ssd_of(export_ssp(load_wiring(path), tmp_path / "named.ssp"))
     assert root.get("name") == "two_mass_v2"
     assert root.find("ssd:System", P).get("name") == "two_mass_v2"

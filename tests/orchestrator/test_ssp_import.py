@@ -1,4 +1,4 @@
-"""Reading SSP systems back (orchestrator.ssp_import): round trip, running, and bad input (exit 2)."""
+"""Reading SSP systems back (orchestrator.formats.ssp_import): round trip, running, and bad input (exit 2)."""
 import os
 import shutil
 import subprocess
@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestrator.errors import BadInput
-from orchestrator.runner import run
-from orchestrator.ssp_export import export_ssp
-from orchestrator.ssp_fixtures import two_mass_wiring
-from orchestrator.ssp_import import load_ssp
-from orchestrator.wiring import load_wiring
+from orchestrator.core.errors import BadInput
+from orchestrator.session.runner import run
+from orchestrator.formats.ssp_export import export_ssp
+from orchestrator.fmubuild.fixtures import two_mass_wiring
+from orchestrator.formats.ssp_import import load_ssp
+from orchestrator.session.loading import load_wiring
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -26,13 +26,13 @@ def wiring(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def archive(wiring):
-    return export_ssp(wiring, wiring.parent / "two_mass.ssp")
+    return export_ssp(load_wiring(wiring), wiring.parent / "two_mass.ssp")
 
 
 @pytest.fixture
 def unpacked(wiring, tmp_path):
     """A fresh unpacked SSP folder per test (tests edit its SSD)."""
-    return export_ssp(wiring, tmp_path / "sys")
+    return export_ssp(load_wiring(wiring), tmp_path / "sys")
 
 
 def test_round_trip_gives_the_same_system(wiring, archive):
@@ -67,7 +67,7 @@ def test_running_the_ssp_reproduces_the_wiring_file_exactly(wiring, archive, tmp
 
 
 def test_ssv_parameter_files_are_applied(wiring, tmp_path):
-    s = load_ssp(export_ssp(wiring, tmp_path / "ssv", ssv=True))
+    s = load_ssp(export_ssp(load_wiring(wiring), tmp_path / "ssv", ssv=True))
     assert s.components["a"].parameters == {"k1": 2.0, "x1_init": 1.0, "m1": 1.5}
     assert s.components["b"].parameters["fail_mode"] == "discard"
 
@@ -75,7 +75,7 @@ def test_ssv_parameter_files_are_applied(wiring, tmp_path):
 # ---- bad input: exit 2 with one line ------------------------------------------------------------
 def _check(path):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
-    return subprocess.run([sys.executable, "-m", "orchestrator.ssp_import", "check", str(path)],
+    return subprocess.run([sys.executable, "-m", "orchestrator.formats.ssp_import", "check", str(path)],
                           capture_output=True, text=True, env=env, timeout=120)
 
 
@@ -217,6 +217,6 @@ def test_record_list_survives_the_round_trip(wiring, tmp_path):
     doc["record"] = ["b.F_c", "a.*"]
     path = wiring.parent / "recorded.json"
     path.write_text(json.dumps(doc))
-    s = load_ssp(export_ssp(path, tmp_path / "rec.ssp"))
+    s = load_ssp(export_ssp(load_wiring(path), tmp_path / "rec.ssp"))
     assert s.record == (("b", "F_c"), ("a", "x1"), ("a", "v1"))
     assert s.record == load_wiring(path).record

@@ -10,8 +10,8 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.linalg import expm
 
-from orchestrator.results import read_csv
-from orchestrator.runner import run
+from orchestrator.core.results import read_csv
+from orchestrator.session.runner import run
 
 M1 = M2 = K1 = K2 = 1.0
 KC = 2.0

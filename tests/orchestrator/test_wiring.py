@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from orchestrator import build
+from orchestrator.fmubuild import build
 from orchestrator.cli import main
-from orchestrator.graph import plan
-from orchestrator.results import read_csv, read_run
-from orchestrator.runner import run
-from orchestrator.wiring import load_wiring
+from orchestrator.core.graph import plan
+from orchestrator.core.results import read_csv, read_run
+from orchestrator.session.runner import run
+from orchestrator.session.loading import load_wiring
 
 
 def write(path, doc):
@@ -83,8 +83,7 @@ def test_plot_hook_never_fails_the_run(two_mass, tmp_path, monkeypatch, fails):
         calls.append(out_dir)
         if fails:
             raise RuntimeError("no display")
-    monkeypatch.setitem(sys.modules, "orchestrator.plots", types.SimpleNamespace(plot_results=plot_results))
-    r = run(two_mass(), out_dir=tmp_path / "o", plots=True)
+    r = run(two_mass(), out_dir=tmp_path / "o", plots=plot_results)
     assert r.status == "ok" and calls == [tmp_path / "o"]
     assert read_run(tmp_path / "o")["plots"] == ("failed: RuntimeError: no display" if fails else "ok")
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from orchestrator.runner import run
-from orchestrator.scenario_metrics import scenario_metrics
+from orchestrator.session.runner import run
+from orchestrator.studies.scenario_metrics import scenario_metrics
 
 REPO = Path(__file__).resolve().parents[2]
 

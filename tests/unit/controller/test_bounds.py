@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fmus.controller.bounds import UncertaintySpec, derive_bounds, froude_krylov_std
+from orchestrator.studies.controller_bounds import UncertaintySpec, derive_bounds, froude_krylov_std
 from fmus.controller.nominal import NominalParams
 from fmus.controller.smc import SmcParams
 

@@ -1,7 +1,7 @@
-"""fmus/environment/bench.py: the rows the orchestrator's bench command prints."""
+"""orchestrator/studies/environment_bench.py: the rows the orchestrator's bench command prints."""
 import math
 
-from fmus.environment.bench import run_benchmarks
+from orchestrator.studies.environment_bench import run_benchmarks
 
 
 def test_run_benchmarks_rows():

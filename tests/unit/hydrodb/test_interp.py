@@ -4,7 +4,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from fmus.hull.hydrodb import load_database
-from fmus.hull.hydrodb.frames import S_MIRROR
+from orchestrator.hydrodb.frames import S_MIRROR
 from fmus.hull.hydrodb.interp import CUT_FACTOR
 
 

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from fmus.hull.hydrodb import load_database, retardation
+from fmus.hull.hydrodb import load_database
+from orchestrator.hydrodb import retardation
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,21 @@
+"""``python -m orchestrator check WIRING``: validate only (builds missing FMUs to read them)."""
+from __future__ import annotations
+
+from orchestrator.core.graph import plan
+
+
+def add_arguments(p) -> None:
+    p.add_argument("wiring", help="wiring file (JSON)")
+
+
+def main(args) -> int:
+    from orchestrator.session.loading import load_wiring
+    system = load_wiring(args.wiring)
+    pl = plan(system)
+    exp = system.experiment
+    print(f"{args.wiring}: ok: {len(system.components)} components, {len(system.connections)} "
+          f"connections, {len(system.record)} recorded columns; {exp.algorithm}, "
+          f"{exp.start:g}..{exp.stop:g} s step {exp.step:g} s; order {' -> '.join(pl.order)}")
+    for w in pl.warnings:
+        print(f"warning: {w}")
+    return 0

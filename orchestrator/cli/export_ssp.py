@@ -1,0 +1,20 @@
+"""``python -m orchestrator export-ssp WIRING OUT.ssp``: an SSP 1.0 archive of a wiring file."""
+from __future__ import annotations
+
+from orchestrator.session.loading import load_wiring
+from orchestrator.formats.ssp_export import export_ssp
+
+
+def add_arguments(p) -> None:
+    p.add_argument("wiring", help="wiring file (JSON)")
+    p.add_argument("out", help="OUT.ssp (zip archive) or a folder (unpacked SSP)")
+    p.add_argument("--ssv", action="store_true",
+                   help="parameter sets as parameters/<component>.ssv files (default: inline)")
+    p.add_argument("--osp", action="store_true",
+                   help="also write OspSystemStructure.xml and <Model>_OspModelDescription.xml files")
+
+
+def main(args) -> int:
+    out = export_ssp(load_wiring(args.wiring), args.out, ssv=args.ssv, osp=args.osp)
+    print(f"wrote {out}")
+    return 0

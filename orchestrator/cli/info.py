@@ -1,0 +1,48 @@
+"""``python -m orchestrator info FMU``: the variables of a built FMU name or an .fmu path."""
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def add_arguments(p) -> None:
+    p.add_argument("fmu", help="built FMU name (e.g. hull) or path to an .fmu")
+    p.add_argument("--markdown", action="store_true",
+                   help="inputs and outputs as a Markdown table (as in ssp/README.md)")
+
+
+def _fmt(v) -> str:
+    return "" if v is None else str(v)
+
+
+def main(args) -> int:
+    from orchestrator.core.model import read_model
+    from orchestrator.fmubuild.build import ensure_built
+    from orchestrator.formats.wiring import resolve_fmu
+    ref = args.fmu
+    path = resolve_fmu(ref, Path.cwd(), ref, ensure_built)
+    model = read_model(path)
+    deps = model.dependencies
+    if args.markdown:
+        print(markdown_table(model))
+        return 0
+    print(f"{model.model_name} ({path}), GUID {model.guid}")
+    rows = [("name", "causality", "type", "unit", "start", "description")]
+    order = {"parameter": 0, "input": 1, "output": 2}
+    for v in sorted(model.variables.values(), key=lambda v: (order.get(v.causality, 3), v.vr)):
+        rows.append((v.name, v.causality, v.type, v.unit, _fmt(v.start), v.description))
+    widths = [max(len(r[i]) for r in rows) for i in range(5)]
+    for r in rows:
+        print("  ".join(c.ljust(w) for c, w in zip(r, widths)) + "  " + r[5])
+    nofeed = [o for o, d in deps.items() if d is not None and not d]
+    print(f"outputs without direct feedthrough: {', '.join(nofeed) if nofeed else 'none'}")
+    return 0
+
+
+def markdown_table(model) -> str:
+    """Inputs and outputs of ``model`` as a Markdown table (name, causality, type, unit, description)."""
+    lines = ["| variable | causality | type | unit | description |", "|---|---|---|---|---|"]
+    for causality in ("input", "output"):
+        for v in sorted(model.of_causality(causality), key=lambda v: v.vr):
+            desc = v.description.replace("|", "\\|")
+            lines.append(f"| `{v.name}` | {causality} | {v.type} | {v.unit or '-'} | {desc} |")
+    return "\n".join(lines)

@@ -1,0 +1,46 @@
+"""``python -m orchestrator run WIRING [options]`` (design.md section 8)."""
+from __future__ import annotations
+
+import sys
+
+from orchestrator.core.errors import BadInput
+
+
+def add_arguments(p) -> None:
+    p.add_argument("wiring", help="wiring file (JSON)")
+    p.add_argument("--out", help="output folder (default results/<name>/)")
+    p.add_argument("--stop-time", type=float, help="stop time [s]")
+    p.add_argument("--step", type=float, help="communication step [s]")
+    p.add_argument("--set", action="append", default=[], metavar="INST.VAR=VALUE",
+                   help="parameter or start value (repeatable; VAR_deg takes degrees)")
+    p.add_argument("--algorithm", choices=("gauss-seidel", "jacobi"))
+    p.add_argument("--no-plots", action="store_true", help="do not draw the scenario plots")
+    p.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    p.add_argument("--decimate", type=int, default=1, metavar="N", help="record every N-th step")
+
+
+def parse_sets(items) -> dict:
+    out = {}
+    for item in items:
+        key, eq, value = item.partition("=")
+        if not eq or "." not in key:
+            raise BadInput(f"--set {item!r}: expected INST.VAR=VALUE")
+        out[key.strip()] = value
+    return out
+
+
+def main(args) -> int:
+    from orchestrator.session.runner import run
+    from orchestrator.studies.plots import plot_results
+    result = run(args.wiring, out_dir=args.out, stop_time=args.stop_time, step=args.step,
+                 overrides=parse_sets(args.set), algorithm=args.algorithm, quiet=args.quiet,
+                 plots=None if args.no_plots else plot_results, decimate=args.decimate)
+    if result.status != "ok":
+        print(f"error: {' '.join(result.message.split())}", file=sys.stderr)
+        return result.exit_code
+    if not args.quiet:
+        print(f"{result.steps} steps in {result.wall_time:.3g} s (real-time factor {result.rtf:.3g}); "
+              f"results in {result.out_dir}")
+        if result.figures:
+            print(f"figures: {', '.join(p.name for p in result.figures)}")
+    return 0

@@ -1,0 +1,201 @@
+"""One FMU instance in the master: fmpy ``FMU2Slave`` plus precomputed, batched value transfer.
+
+Per step and per FMU the master makes at most one set call and one get call per variable type
+(Real, Integer, Boolean), with value-reference arrays and value buffers built once. Real outputs
+are read straight into the master's signal buffer (a contiguous slice of a numpy array, no copy);
+inputs are gathered from it with ``numpy.take`` and the connection's factor/offset applied
+vectorized. The raw FMI functions are called through ctypes with the status checked here.
+Messages the FMU logs are captured in :attr:`Instance.messages` (last 200), through a callback
+struct of the instance's own (so two systems in one process never mix their messages).
+"""
+from __future__ import annotations
+
+import collections
+import ctypes
+import functools
+import re
+from typing import Deque, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from orchestrator.core.model import ModelInfo
+
+_CT = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
+_NP = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
+_GENERIC = "Python exception in "
+_PYTHONFMU_FATAL = re.compile(r"Fatal py exception encountered: \[(\w+)\] PyObject_CallMethod\s*(.*)", re.S)
+
+
+def _clean(text: str) -> str:
+    """One line; pythonfmu's "Fatal py exception encountered: [doStep] PyObject_CallMethod X"
+    becomes "Python exception in doStep: X"."""
+    text = " ".join(text.split())
+    m = _PYTHONFMU_FATAL.match(text)
+    return f"{_GENERIC}{m.group(1)}: {m.group(2) or 'unknown error'}" if m else text
+_SMALL = 8
+STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+
+#: Callback structs of instances left allocated after fmi2Fatal: kept alive, since the FMU holds them.
+_KEEP_ALIVE: List[object] = []
+
+
+def _callbacks(sink: Deque[Tuple[str, str]]):
+    """FMI callbacks whose logger appends (status, message) to ``sink`` (one struct per instance).
+
+    fmpy's native logger proxy (which would format printf-style arguments) is NOT used: it keeps
+    ONE target per process, which ``fmpy.simulate_fmu(logger=...)`` replaces by a callback that is
+    garbage-collected afterwards, so any later message through the proxy crashes the process
+    (seen in the test suite). The message is thus the FMU's format string as is: complete for
+    pythonfmu FMUs, which pass the text itself; printf-style FMUs show the format without values.
+    """
+    from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                           fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
+
+    def log(env, instance_name, status, category, message) -> None:
+        text = message.decode("utf-8", errors="replace") if message else ""
+        sink.append((STATUS[status] if 0 <= status < len(STATUS) else str(status), text))
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(log)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    return cb
+
+
+class Transfer:
+    """Batched set (inputs) or get (outputs) of one type: vrs, values, buffer slots."""
+
+    def __init__(self, fmu, kind: str, vtype: str, vrs: Sequence[int], slots: Sequence[int],
+                 factor: Optional[Sequence[float]] = None, offset: Optional[Sequence[float]] = None):
+        self.vtype = vtype
+        self.n = len(vrs)
+        self.vr = (ctypes.c_uint * self.n)(*vrs)
+        self.slots = np.asarray(slots, dtype=np.intp)
+        self.values = np.zeros(self.n, dtype=_NP[vtype])
+        self.ptr = self.values.ctypes.data_as(ctypes.POINTER(_CT[vtype]))
+        self.func = fmu._functions[f"fmi2{'Set' if kind == 'set' else 'Get'}{vtype}"]
+        f = np.ones(self.n) if factor is None else np.asarray(factor, dtype=float)
+        o = np.zeros(self.n) if offset is None else np.asarray(offset, dtype=float)
+        self.linear = bool(np.any(f != 1.0) or np.any(o != 0.0))
+        self.factor, self.offset = f, o
+        self.pairs = tuple(zip(range(self.n), self.slots.tolist()))
+        self.direct = False  # True once Real outputs are read straight into the signal buffer
+        self.contiguous = self.n > 0 and np.array_equal(self.slots, np.arange(self.slots[0], self.slots[0] + self.n))
+
+    def bind(self, component) -> None:
+        """Pre-bind the FMI call to the instance and buffers: ``call()`` returns the status."""
+        self.call = functools.partial(self.func, component, self.vr, self.n, self.ptr)
+
+
+class Instance:
+    """An FMU instance: lifecycle calls with captured log messages, and batched transfers."""
+
+    def __init__(self, name: str, model: ModelInfo, unzip_dir: str):
+        from fmpy.fmi2 import FMU2Slave
+        self.name = name
+        self.model = model
+        self.messages: Deque[Tuple[str, str]] = collections.deque(maxlen=200)
+        self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=unzip_dir,
+                             modelIdentifier=model.model_identifier, instanceName=name)
+        self.instantiated = False
+        self.worst = 0  # worst FMI status returned so far
+        self._callbacks = None
+        self.gets: List[Transfer] = []
+        self.sets: List[Transfer] = []
+
+    # ---- lifecycle ---------------------------------------------------------------------------
+    def instantiate(self) -> None:
+        self._callbacks = _callbacks(self.messages)  # referenced for the instance's lifetime
+        self.fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
+        self.instantiated = True
+        for tr in self.gets + self.sets:
+            tr.bind(self.fmu.component)
+
+    def last_error(self) -> str:
+        """The FMU's most relevant logged message: the last error/discard/warning, preferring
+        the model's own over pythonfmu's generic "Fatal py exception encountered"."""
+        bad = [_clean(t) for s, t in self.messages if s in ("ERROR", "FATAL", "DISCARD", "WARNING")]
+        specific = [t for t in bad if not t.startswith(_GENERIC)]
+        if specific or bad:
+            return (specific or bad)[-1]
+        return _clean(self.messages[-1][1]) if self.messages else "(the FMU logged nothing)"
+
+    def close(self) -> List[str]:
+        """terminate + freeInstance as FMI 2 allows in the current state; returns problems met.
+
+        After fmi2Error only freeInstance is allowed; after fmi2Fatal no call at all (and with
+        pythonfmu, freeing a fatally failed instance crashes the interpreter later), so such an
+        instance is left allocated and its library loaded.
+        """
+        problems: List[str] = []
+        if not self.instantiated:
+            return problems
+        self.instantiated = False
+        if self.worst >= 4:
+            _KEEP_ALIVE.append(self._callbacks)
+            return [f"{self.name}: fatal FMU state, instance not freed (FMI 2 allows no further call)"]
+        calls = [] if self.worst >= 3 else [self.fmu.terminate]
+        for call in calls + [self.fmu.freeInstance]:
+            try:
+                call()
+            except Exception as exc:  # noqa: BLE001 - closing must go on
+                problems.append(f"{self.name}: {call.__name__}: {exc}")
+        return problems
+
+    def note(self, status: int) -> int:
+        """Remember the worst FMI status seen (decides what close() may call); returns it."""
+        if status > self.worst:
+            self.worst = status
+        return status
+
+    # ---- transfers -----------------------------------------------------------------------------
+    def add_get(self, vtype: str, vrs, slots) -> None:
+        if len(vrs):
+            self.gets.append(Transfer(self.fmu, "get", vtype, vrs, slots))
+
+    def add_set(self, vtype: str, vrs, slots, factor, offset) -> None:
+        if len(vrs):
+            self.sets.append(Transfer(self.fmu, "set", vtype, vrs, slots, factor, offset))
+
+    def bind_real_outputs(self, buf: np.ndarray) -> None:
+        """Let contiguous Real gets write straight into ``buf`` (no copy per step)."""
+        for tr in self.gets:
+            if tr.vtype == "Real" and tr.contiguous:
+                view = buf[tr.slots[0]:tr.slots[0] + tr.n]
+                tr.values = view
+                tr.ptr = view.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+                tr.direct = True
+
+    def push(self, buf: np.ndarray) -> int:
+        """Set all connected inputs from ``buf``; returns the worst FMI status."""
+        worst = 0
+        for tr in self.sets:
+            vals = tr.values
+            if tr.vtype == "Real":
+                if tr.n <= _SMALL:  # scalar copies beat numpy calls for a few values
+                    for i, s in tr.pairs:
+                        vals[i] = buf[s]
+                else:
+                    np.take(buf, tr.slots, out=vals)
+                if tr.linear:
+                    vals *= tr.factor
+                    vals += tr.offset
+            else:
+                v = buf[tr.slots] * tr.factor + tr.offset
+                vals[:] = np.rint(v) if tr.vtype == "Integer" else (v != 0)
+            st = tr.call()
+            if st > worst:
+                worst = st
+        return worst
+
+    def pull(self, buf: np.ndarray) -> int:
+        """Get all read variables into ``buf``; returns the worst FMI status."""
+        worst = 0
+        for tr in self.gets:
+            st = tr.call()
+            if st > worst:
+                worst = st
+            if not tr.direct:
+                buf[tr.slots] = tr.values
+        return worst

@@ -1,0 +1,205 @@
+"""The co-simulation master: instantiate, initialize in dependency order, step, close.
+
+Initialization (docs/orchestrator.md): every instance is instantiated, gets ``setupExperiment``
+(start, stop) and its parameters/start values (by declared type), and enters initialization mode.
+Then, in the order of :func:`orchestrator.core.graph.plan`, each instance gets its connected inputs
+from the outputs read so far and exits initialization; its outputs are read at once. One more
+full transfer follows, so the first step sees consistent inputs everywhere.
+
+Stepping at ``t = t0 + k*h`` (integer counter ``k``):
+* Gauss-Seidel: in plan order, each instance gets its inputs from the newest values, steps, and
+  its outputs are read at once (a feedthrough FMU after a state FMU sees its ``t + h`` outputs).
+* Jacobi: every instance gets inputs read at ``t``; all step; all outputs are read.
+A status worse than fmi2Warning, or a non-finite Real value read, raises
+:class:`~orchestrator.core.errors.SimulationFailed` naming the instance, the time and the FMU's log.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+from typing import Dict, List, Tuple
+
+import numpy as np
+
+from orchestrator.core.errors import BadInput, SimulationFailed
+from orchestrator.core.graph import Plan, plan as make_plan
+from orchestrator.core.instance import Instance
+from orchestrator.core.system import System
+
+_PARAM_ERROR = " is out of range: "  # fmus.common.params.ParameterError message
+
+
+class Master:
+    """Runs one :class:`System`; use as a context manager so every instance is always freed."""
+
+    def __init__(self, system: System, plan: Plan = None):
+        self.system = system
+        self.plan = plan or make_plan(system)
+        self.exp = system.experiment
+        self.instances: Dict[str, Instance] = {}
+        self._dirs: Dict[str, str] = {}
+        self.slot: Dict[Tuple[str, str], int] = {}
+        self.buf = np.zeros(0)
+        self.record_idx = np.zeros(0, dtype=np.intp)
+        self.close_problems: List[str] = []
+
+    # ---- set-up ------------------------------------------------------------------------------
+    def __enter__(self) -> "Master":
+        from fmpy import extract
+        try:
+            for name, comp in self.system.components.items():
+                key = str(comp.path)
+                if key not in self._dirs:
+                    self._dirs[key] = extract(key, tempfile.mkdtemp(prefix=f"orch_{comp.path.stem}_"))
+                try:
+                    self.instances[name] = Instance(name, comp.model, self._dirs[key])
+                except Exception as exc:  # noqa: BLE001 - fmpy: missing binary for this platform, ...
+                    raise BadInput(f"{comp.path}: cannot load FMU for instance {name}: {exc}") from None
+            self._layout()
+        except BaseException:
+            self.close()
+            raise
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        for inst in self.instances.values():
+            self.close_problems += inst.close()
+        for d in self._dirs.values():
+            shutil.rmtree(d, ignore_errors=True)
+        self._dirs.clear()
+
+    def _layout(self) -> None:
+        """Signal buffer: per instance, contiguous slots for what is read from it (per type)."""
+        reads: Dict[str, List[str]] = {n: [] for n in self.system.components}
+        for c in self.system.connections:
+            if c.src_var not in reads[c.src]:
+                reads[c.src].append(c.src_var)
+        for inst, var in self.system.record:
+            if var not in reads[inst]:
+                reads[inst].append(var)
+        k = 0
+        for name, inst in self.instances.items():
+            variables = inst.model.variables
+            for vtype in ("Real", "Integer", "Boolean"):
+                names = [v for v in reads[name] if variables[v].type == vtype]
+                slots = list(range(k, k + len(names)))
+                self.slot.update({(name, v): s for v, s in zip(names, slots)})
+                inst.add_get(vtype, [variables[v].vr for v in names], slots)
+                k += len(names)
+        self.buf = np.zeros(k)
+        self._zeros = np.zeros(k)
+        for name, inst in self.instances.items():
+            inst.bind_real_outputs(self.buf)
+            conns = [c for c in self.system.connections if c.dst == name]
+            for vtype in ("Real", "Integer", "Boolean"):
+                cs = [c for c in conns if inst.model.variables[c.dst_var].type == vtype]
+                inst.add_set(vtype, [inst.model.variables[c.dst_var].vr for c in cs],
+                             [self.slot[(c.src, c.src_var)] for c in cs],
+                             [c.factor for c in cs], [c.offset for c in cs])
+        self.record_idx = np.array([self.slot[iv] for iv in self.system.record], dtype=np.intp)
+        self.ordered = [self.instances[n] for n in self.plan.order]
+
+    # ---- initialization ----------------------------------------------------------------------
+    def initialize(self) -> None:
+        t0 = self.exp.start
+        for inst in self.instances.values():
+            self._guard(inst, t0, "instantiation", inst.instantiate)
+            self._guard(inst, t0, "setupExperiment",
+                        lambda: inst.fmu.setupExperiment(startTime=t0, stopTime=self.exp.stop))
+            self._guard(inst, t0, "setting parameters", lambda: self._set_parameters(inst))
+            self._guard(inst, t0, "enterInitializationMode", inst.fmu.enterInitializationMode)
+        for inst in self.instances.values():
+            self._check(inst, inst.pull(self.buf), t0, "reading start values")
+        for inst in self.ordered:
+            self._check(inst, inst.push(self.buf), t0, "setting inputs")
+            self._guard(inst, t0, "initialization", inst.fmu.exitInitializationMode)
+            self._check(inst, inst.pull(self.buf), t0, "reading outputs")
+        for inst in self.ordered:
+            self._check(inst, inst.push(self.buf), t0, "setting inputs")
+        self.check_finite(t0)
+        self.jacobi = self.exp.algorithm == "jacobi"
+        self._seq = [(i, i.fmu._functions["fmi2DoStep"], i.fmu.component) for i in self.ordered]
+
+    def _set_parameters(self, inst: Instance) -> None:
+        comp = self.system.components[inst.name]
+        by_type: Dict[str, Tuple[list, list]] = {}
+        for var, value in comp.parameters.items():
+            v = comp.model.variables[var]
+            vrs, vals = by_type.setdefault(v.type, ([], []))
+            vrs.append(v.vr)
+            vals.append(value)
+        for vtype, (vrs, vals) in by_type.items():
+            getattr(inst.fmu, f"set{vtype}")(vrs, vals)
+
+    def _guard(self, inst: Instance, t: float, what: str, call) -> None:
+        try:
+            call()
+        except Exception as exc:  # noqa: BLE001 - FMICallException or a failed instantiate
+            inst.note(int(getattr(exc, "status", 3)))
+            self._fail(inst, t, what, str(exc))
+
+    def _check(self, inst: Instance, status: int, t: float, what: str) -> None:
+        if inst.note(status) > 1:
+            self._fail(inst, t, what, "")
+
+    def _fail(self, inst: Instance, t: float, what: str, fallback: str) -> None:
+        logged = inst.last_error() if inst.messages else fallback or "(the FMU logged nothing)"
+        if what == "initialization" and _PARAM_ERROR in logged:
+            raise BadInput(f"instance {inst.name}: bad parameter value: {logged}")
+        raise SimulationFailed(f"instance {inst.name} failed at t={t:g} ({what}): {logged}",
+                               inst.name, t)
+
+    # ---- stepping ----------------------------------------------------------------------------
+    def step(self, k: int) -> float:
+        """Advance every instance from t0 + k*h to t0 + (k+1)*h; returns the new time."""
+        h = self.exp.step
+        t = self.exp.start + k * h
+        buf = self.buf
+        if self.jacobi:
+            for inst, do, comp in self._seq:
+                st = inst.push(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "setting inputs", st)
+            for inst, do, comp in self._seq:
+                st = do(comp, t, h, 1)
+                if st > 1:
+                    self._step_fail(inst, t, "doStep", st)
+            for inst, do, comp in self._seq:
+                st = inst.pull(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "reading outputs", st)
+        else:
+            for inst, do, comp in self._seq:
+                st = inst.push(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "setting inputs", st)
+                st = do(comp, t, h, 1)
+                if st > 1:
+                    self._step_fail(inst, t, "doStep", st)
+                st = inst.pull(buf)
+                if st > 1:
+                    self._step_fail(inst, t, "reading outputs", st)
+        t_new = self.exp.start + (k + 1) * h
+        if not math.isfinite(buf.dot(self._zeros)):  # 0*inf and 0*nan are nan; no overflow
+            self.check_finite(t_new)
+        return t_new
+
+    def _step_fail(self, inst: Instance, t: float, what: str, status: int) -> None:
+        inst.note(status)
+        logged = inst.last_error()
+        if t == self.exp.start and _PARAM_ERROR in logged:
+            # a parameter the FMU can only check against the step size (e.g. the hull's dt_sub)
+            raise BadInput(f"instance {inst.name}: bad parameter value: {logged}")
+        raise SimulationFailed(f"instance {inst.name} failed at t={t:g}: {inst.last_error()}"
+                               + ("" if what == "doStep" else f" ({what})"), inst.name, t)
+
+    def check_finite(self, t: float) -> None:
+        bad = np.flatnonzero(~np.isfinite(self.buf))
+        if len(bad):
+            (name, var), = [iv for iv, s in self.slot.items() if s == bad[0]]
+            raise SimulationFailed(f"instance {name} failed at t={t:g}: output {var} = "
+                                   f"{float(self.buf[bad[0]])!r} is not finite", name, t)

@@ -1,0 +1,196 @@
+"""Build pythonfmu FMUs with the whole ``fmus`` package bundled, and detect stale builds.
+
+``ensure_built(name)`` builds ``fmus/<name>/<name>_fmu.py`` into ``build/fmus/<name>.fmu`` unless
+the FMU there carries the same source hash. The hash (sha256) covers every bundled file of ``fmus/``
+(sorted relative paths and bytes), the main script, pythonfmu's version, :data:`BUILD_FORMAT` and
+the build's own post-processing sources (build.py, mdpost.py, units.py);
+it is stored in the FMU as ``resources/source_hash.txt``. A stale FMU matters because a module already
+imported by the host wins over the FMU's bundled copy (fmi-notes.md): source and FMU must agree.
+
+After pythonfmu's build the modelDescription.xml is rewritten (:mod:`orchestrator.fmubuild.mdpost`): FMI 2
+units from the descriptions' ``[unit]``, and ``dependencies=""`` on the outputs when the wrapper
+class has ``direct_feedthrough = False``. pythonfmu generates a fresh GUID (uuid1) per build.
+Beside each FMU the build writes ``<modelName>_OspModelDescription.xml`` (OSP-IS variable groups,
+:mod:`orchestrator.formats.osp`). Excluded from the bundle: ``__pycache__``, ``*.pyc``, editor/test caches and raw hydrodynamic caches
+(``fmus/hull/hydrodb/{cache,raw}/``); ``fmus/hull/data/`` is kept.
+"""
+from __future__ import annotations
+
+import fnmatch
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+import warnings
+import zipfile
+from pathlib import Path
+from typing import Iterator, List, Optional
+
+from orchestrator.core.errors import BadInput, OrchestratorError
+
+REPO = Path(__file__).resolve().parents[2]
+FMUS_DIR = REPO / "fmus"
+BUILD_DIR = REPO / "build" / "fmus"
+HASH_ENTRY = "resources/source_hash.txt"
+#: bump when the post-processing changes, so existing builds become stale
+BUILD_FORMAT = "orchestrator-build-1"
+_HERE = Path(__file__).resolve().parent
+_BUILD_SOURCES = (_HERE / "build.py", _HERE / "mdpost.py", _HERE.parent / "core" / "units.py")
+EXCLUDE_DIRS = {"__pycache__", ".pytest_cache", ".ipynb_checkpoints", ".mypy_cache"}
+EXCLUDE_REL_DIRS = {"hull/hydrodb/cache", "hull/hydrodb/raw"}
+EXCLUDE_FILES = ("*.pyc", "*.pyo", "*~", "*.swp", ".DS_Store")
+
+
+class BuildError(OrchestratorError):
+    """pythonfmu failed to build an FMU (exit 1)."""
+
+
+def bundled_files(package_dir: Path = FMUS_DIR) -> Iterator[Path]:
+    """Files of ``package_dir`` that go into an FMU, sorted by relative path."""
+    out: List[Path] = []
+    for dirpath, dirnames, filenames in os.walk(package_dir):
+        rel_dir = Path(dirpath).relative_to(package_dir).as_posix()
+        dirnames[:] = sorted(d for d in dirnames if d not in EXCLUDE_DIRS and
+                             (f"{rel_dir}/{d}" if rel_dir != "." else d) not in EXCLUDE_REL_DIRS)
+        for f in filenames:
+            if not any(fnmatch.fnmatch(f, p) for p in EXCLUDE_FILES):
+                out.append(Path(dirpath) / f)
+    return iter(sorted(out, key=lambda p: p.relative_to(package_dir).as_posix()))
+
+
+def source_hash(script: Path, package_dir: Path = FMUS_DIR) -> str:
+    """sha256 over the bundled package files, the main script and the build format."""
+    import pythonfmu
+    h = hashlib.sha256()
+    h.update(f"{BUILD_FORMAT}\0pythonfmu {pythonfmu.__version__}\0".encode())
+    for own in _BUILD_SOURCES:  # a change in the post-processing makes every build stale
+        h.update(own.read_bytes() + b"\0")
+    for p in bundled_files(package_dir):
+        h.update(p.relative_to(package_dir).as_posix().encode() + b"\0")
+        h.update(p.read_bytes() + b"\0")
+    h.update(b"script\0" + script.name.encode() + b"\0" + Path(script).read_bytes())
+    return h.hexdigest()
+
+
+def stored_hash(fmu: Path) -> Optional[str]:
+    """The source hash inside a built FMU, or None (missing file, not ours, corrupt)."""
+    try:
+        with zipfile.ZipFile(fmu) as z:
+            return z.read(HASH_ENTRY).decode().strip()
+    except (OSError, KeyError, zipfile.BadZipFile):
+        return None
+
+
+def fmu_name(script: Path) -> str:
+    """``hull_fmu.py`` -> ``hull``."""
+    stem = Path(script).stem
+    return stem[:-4] if stem.endswith("_fmu") else stem
+
+
+def _stage_package(package_dir: Path, dest: Path) -> Path:
+    staged = dest / package_dir.name
+    for p in bundled_files(package_dir):
+        target = staged / p.relative_to(package_dir)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(p, target)
+    return staged
+
+
+def _feedthrough(script: Path) -> bool:
+    from pythonfmu.builder import get_model_class
+    return bool(getattr(get_model_class(script), "direct_feedthrough", True))
+
+
+def _pythonfmu_build(script: Path, staged: Path, out: Path) -> bool:
+    """Run pythonfmu's builder; returns the class's ``direct_feedthrough``."""
+    from pythonfmu.builder import FmuBuilder
+    from orchestrator.fmubuild.mdpost import postprocess  # noqa: F401 (import errors surface before building)
+    added = str(script.parent) not in sys.path
+    try:
+        FmuBuilder.build_FMU(script, dest=out, project_files=[staged])
+        return _feedthrough(script)
+    finally:
+        sys.modules.pop(script.stem, None)  # a later build must re-import changed source
+        if added and str(script.parent) in sys.path:
+            sys.path.remove(str(script.parent))
+
+
+def _rewrite(raw: Path, out: Path, feedthrough: bool, digest: str) -> None:
+    from orchestrator.fmubuild.mdpost import postprocess
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = postprocess(data, feedthrough, digest)
+            if item.filename != HASH_ENTRY:
+                zout.writestr(item.filename, data)
+        zout.writestr(HASH_ENTRY, digest + "\n")
+    os.replace(tmp, out)  # atomic: a concurrent reader never sees a half-written FMU
+
+
+def build_script(script, out_dir, force: bool = False, package_dir: Path = FMUS_DIR) -> Path:
+    """Build ``script`` (a pythonfmu main script) into ``out_dir/<name>.fmu`` if missing or stale.
+
+    ``package_dir`` (default the project's ``fmus``) is bundled as ``resources/<its name>/``.
+    """
+    script = Path(script).resolve()
+    if not script.is_file():
+        raise BadInput(f"{script}: FMU script not found")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    out = out_dir / f"{fmu_name(script)}.fmu"
+    digest = source_hash(script, package_dir)
+    if not force and out.is_file() and stored_hash(out) == digest:
+        _osp_description(out, rewrite=False)
+        return out
+    with tempfile.TemporaryDirectory(prefix="orch_build_") as tmp:
+        staged = _stage_package(package_dir, Path(tmp))
+        raw = Path(tmp) / "raw.fmu"
+        try:
+            feedthrough = _pythonfmu_build(script, staged, raw)
+        except Exception as exc:  # noqa: BLE001 - pythonfmu raises anything the script raises
+            raise BuildError(f"{script}: pythonfmu build failed: {type(exc).__name__}: {exc}") from exc
+        _rewrite(raw, out, feedthrough, digest)
+    _osp_description(out, rewrite=True)
+    return out
+
+
+def _osp_description(fmu: Path, rewrite: bool) -> None:
+    """``<modelName>_OspModelDescription.xml`` beside the FMU (OSP-IS variable groups, for
+    libcosim) via :func:`orchestrator.formats.osp.write_osp_model_description`.
+    A failure there warns and never fails the build."""
+    from orchestrator.formats import osp
+    try:
+        from orchestrator.core.model import read_model
+        target = fmu.parent / osp.description_name(read_model(fmu))
+        newest = max(fmu.stat().st_mtime, Path(osp.__file__).stat().st_mtime)
+        if rewrite or not target.is_file() or target.stat().st_mtime < newest:
+            osp.write_osp_model_description(fmu)
+    except Exception as exc:  # noqa: BLE001 - an optional side file
+        warnings.warn(f"{fmu}: OSP model description not written: {type(exc).__name__}: {exc}")
+
+
+def fmu_script(name: str) -> Path:
+    """``fmus/<name>/<name>_fmu.py`` for a built-FMU name."""
+    return FMUS_DIR / name / f"{name}_fmu.py"
+
+
+def available() -> List[str]:
+    """Names of every FMU with a main script ``fmus/<name>/<name>_fmu.py``."""
+    return sorted(p.parent.name for p in FMUS_DIR.glob("*/*_fmu.py") if p.stem == f"{p.parent.name}_fmu")
+
+
+def ensure_built(name: str, force: bool = False) -> Path:
+    """Path of ``build/fmus/<name>.fmu``, (re)built first if missing, stale or ``force``."""
+    script = fmu_script(name)
+    if not script.is_file():
+        known = ", ".join(available()) or "none"
+        raise BadInput(f"unknown FMU {name!r}: no fmus/{name}/{name}_fmu.py (available: {known})")
+    return build_script(script, BUILD_DIR, force=force)
+
+
+def build_all(force: bool = False) -> List[Path]:
+    """Build every FMU listed by :func:`available`."""
+    return [ensure_built(n, force=force) for n in available()]

@@ -1,0 +1,154 @@
+"""Derivation of the uncertainty bounds F_i of the sliding-mode law (design.md section 5; docs/controller.md).
+
+``|f_i - f_hat_i| <= F_i`` [m/s^2, m/s^2, rad/s^2] must cover what the nominal model (nominal.py)
+leaves out, at the paper's sea state (following sea, Hs 5 m, w0 0.69 rad/s; wind 30 m/s,
+current 1 m/s). Per DOF i with nominal inertia M_i, the bound is split into
+
+* a load part ``F0_i`` (divided by M_i): wave excitation, wind, current, damping-rate error,
+  and for surge/sway the yaw-uncertainty coupling of the "ned" formulation (F_3 |e_12|);
+* an input-gain part: the true inertia M_i differs from the nominal one by the relative factor
+  ``c_i = (delta_m m + delta_A A_ii + |A_ii(0) - A_ii(inf)|) / M_i`` (mass and added-mass errors,
+  and the hull's radiation-memory force bounded by the zero-to-infinite-frequency added-mass
+  difference), so the commanded acceleration is realized with a gain b_i in [1/beta_i, beta_i],
+  beta_i = 1 + c_i. Slotine & Li (1991, section 7.2, eq. 7.29) require
+  ``k_i >= beta_i (F0_i + eta_i) + (beta_i - 1) |a_eq,i|``. With k_i = F_i + eta_i this is
+
+      F_i = beta_i F0_i + (beta_i - 1) (eta_i + a_eq,max_i),   a_eq,max_i = a_d,i + lambda_i Phi_i
+
+  (a_d the largest trajectory acceleration; inside the boundary layer |e_i'| <~ Phi_i).
+
+Wave loads: the standard deviation of the first-order excitation over the MPM spectrum at
+encounter angles |chi| <= chi_max (the heading stays near the following-sea direction), times
+``n_sigma`` (an extreme-value factor). The excitation comes from the hydrodynamic database
+(``db.excitation``, Froude-Krylov + diffraction) when it is available, else from the closed-form
+Froude-Krylov force on the box (pressure of the undisturbed deep-water wave integrated over the
+wetted faces; :func:`froude_krylov_std`, within 3 % of the database's Froude-Krylov part) times
+``diffraction_factor``. With ``fk_twice`` (the paper's default, design.md section 4: the hull's
+hydrostatics under the wave already contain the Froude-Krylov force, and the excitation adds it
+again) the bound is n_sigma (sigma_FK + sigma_total) (triangle inequality on the std).
+Wind (Isherwood, |C_X| <= 1.21, |C_Y| <= 0.59, |C_N| <= 0.07 for this flush barge,
+physics-data.md section 1) at the relative speed V_wind + u_peak; current (OCIMF form with
+|C_Xc| <= 0.05, |C_Yc| <= 0.644, |C_Nc| <= 0.10; physics-data.md section 3) at V_current.
+No FMI imports.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fmus.common.seastate import mpm_spectrum
+from fmus.common.vessel import BEAM, DRAFT, G, LPP, RHO_AIR, RHO_WATER
+
+from fmus.controller.nominal import NominalParams
+
+#: low-frequency (w -> 0) added masses of the box [kg, kg, kg m^2], used if the hydrodynamic
+#: database is unavailable (physics-data.md section 3: A11(0) ~ 0.94e6 kg, A22(0) ~ 5.87e6 kg;
+#: A66(0) from strip theory A22(0) L^2/12)
+A_ZERO_ESTIMATE = (0.94e6, 5.87e6, 5.87e6 * LPP**2 / 12.0)
+
+
+def zero_frequency_added_mass() -> np.ndarray:
+    """(A11(0), A22(0), A66(0)) from the hydrodynamic database, else the estimates [kg, kg m^2]."""
+    try:
+        from fmus.hull.hydrodb import load_database
+        A0 = np.asarray(load_database().A_0, dtype=float)
+        return A0[[0, 1, 5], [0, 1, 5]]
+    except Exception:  # noqa: BLE001 - documented fallback
+        return np.asarray(A_ZERO_ESTIMATE)
+
+
+@dataclass(frozen=True)
+class UncertaintySpec:
+    """What the nominal model leaves out, and how large it may be (see module docstring)."""
+
+    Hs: float = 5.0; w0: float = 0.69                  # noqa: E702 - sea state [m], [rad/s]
+    chi_max: float = 0.1                               #: encounter angle allowance [rad]
+    n_sigma: float = 3.5                               #: extreme-value factor on the std [-]
+    diffraction_factor: float = 1.8                    #: total/FK std without database [-]
+    fk_twice: bool = True                              #: FK counted twice (paper default)
+    V_wind: float = 30.0; V_current: float = 1.0       # noqa: E702 - [m/s]
+    delta_m: float = 0.02                              #: relative mass error [-]
+    delta_A: float = 0.1                               #: relative error of A_inf [-]
+    delta_Iz: float = 0.1                              #: relative yaw-inertia error (k_zz) [-]
+    delta_b: float = 0.05                              #: relative damping-rate error [-]
+    nu_max: tuple = (10.0 / 3.0, 0.5, 0.02)            #: speeds covered (u, v, r) [m/s, rad/s]
+    a_d: tuple = (0.21, 0.0, 0.0)                      #: trajectory accelerations [m/s^2, rad/s^2]
+    e_conv: float = 1.5                                #: position error allowed for the ned coupling [m]
+
+
+def froude_krylov_std(spec: UncertaintySpec, chi: float, n: int = 3000) -> np.ndarray:
+    """Std of the Froude-Krylov (X, Y, N) on the box at encounter angle chi [N, N, N m]."""
+    w = np.linspace(0.02, 6.5, n)
+    k = w**2 / G
+    kx, ky = k * np.cos(chi), k * np.sin(chi)
+    depth = (1.0 - np.exp(-k * DRAFT)) / k             # int_0^T e^{-k z} dz
+    ends = 2.0 * np.abs(np.sin(0.5 * kx * LPP))        # bow minus stern pressure
+    sides = 2.0 * np.abs(np.sin(0.5 * ky * BEAM))      # port minus starboard pressure
+    xs = np.linspace(-0.5 * LPP, 0.5 * LPP, 201)
+    ph = np.exp(-1j * np.multiply.outer(kx, xs))
+    I0 = np.abs(np.trapezoid(ph, xs, axis=1))          # |int e^{-i kx x} dx|
+    I1 = np.abs(np.trapezoid(ph * xs, xs, axis=1))     # |int x e^{-i kx x} dx|
+    ys = np.linspace(-0.5 * BEAM, 0.5 * BEAM, 41)
+    Iy = np.abs(np.trapezoid(np.exp(-1j * np.multiply.outer(ky, ys)), ys, axis=1))
+    amp = RHO_WATER * G * depth * np.vstack([Iy * ends, I0 * sides, I1 * sides])
+    S = mpm_spectrum(w, spec.Hs, spec.w0)
+    return np.sqrt(np.trapezoid(amp**2 * S, w, axis=1))
+
+
+def wave_std(spec: UncertaintySpec, chi: float) -> tuple:
+    """(sigma_FK, sigma_total) of the wave excitation (X, Y, N) at encounter angle chi [N, N m]."""
+    fk = froude_krylov_std(spec, chi)
+    try:
+        from fmus.hull.hydrodb import load_database
+        db = load_database()
+    except Exception:  # noqa: BLE001 - documented fallback without the database
+        return fk, spec.diffraction_factor * fk
+    w = np.linspace(max(db.omega[0], 0.02), db.omega[-1], 1000)
+    S = mpm_spectrum(w, spec.Hs, spec.w0)
+    std = [np.sqrt(np.trapezoid(np.abs(db.excitation(w, chi, part=p)[:, [0, 1, 5]])**2 * S[:, None],
+                                w, axis=0)) for p in ("froude_krylov", "total")]
+    return std[0], std[1]
+
+
+def load_bounds(spec: UncertaintySpec, nom: NominalParams) -> dict:
+    """Load parts of the bound per source, in force units (X [N], Y [N], N [N m])."""
+    stds = [wave_std(spec, c) for c in np.linspace(0.0, spec.chi_max, 5)]
+    sig = np.max([(fk if spec.fk_twice else 0.0) + tot for fk, tot in stds], axis=0)
+    wave = spec.n_sigma * sig
+    q_air = 0.5 * RHO_AIR * (spec.V_wind + spec.nu_max[0])**2
+    A_L, A_T = LPP * (6.4 - DRAFT), BEAM * (6.4 - DRAFT)
+    wind = q_air * np.array([1.21 * A_T, 0.59 * A_L, 0.07 * A_L * LPP])
+    q_c = 0.5 * RHO_WATER * spec.V_current**2 * LPP * DRAFT
+    current = q_c * np.array([0.05, 0.644, 0.10 * LPP])
+    D = np.diag(nom.damping_matrix())
+    damping = spec.delta_b * D * np.asarray(spec.nu_max)
+    damping[2] += spec.delta_Iz * D[2] * spec.nu_max[2]   # yaw damping scales with the hull's Iz
+    return {"wave": wave, "wind": wind, "current": current, "damping": damping}
+
+
+def inertia_factors(spec: UncertaintySpec, nom: NominalParams) -> np.ndarray:
+    """c_i = (mass/inertia error + added-mass error + memory) / M_i [-] (module docstring)."""
+    M = np.diag(nom.mass_matrix())
+    A = np.array([nom.A11, nom.A22, nom.A66])
+    rigid = np.array([spec.delta_m * nom.m, spec.delta_m * nom.m, spec.delta_Iz * nom.Iz])
+    return (rigid + spec.delta_A * A + np.abs(zero_frequency_added_mass() - A)) / M
+
+
+def derive_bounds(spec: UncertaintySpec, nom: NominalParams, etas, lambdas, Phis) -> dict:
+    """F_i [m/s^2, m/s^2, rad/s^2] and every contribution, in acceleration units (module docstring).
+
+    ``coupling``: in the "ned" formulation the surge/sway laws use the commanded yaw acceleration
+    for r' (smc.py), so the yaw uncertainty (<= F_3) enters them multiplied by |e_12| <= e_conv.
+    """
+    M = np.diag(nom.mass_matrix())
+    loads = {k: v / M for k, v in load_bounds(spec, nom).items()}
+    c = inertia_factors(spec, nom)
+    a_eq = np.asarray(spec.a_d) + np.asarray(lambdas) * np.asarray(Phis)
+    etas = np.asarray(etas, dtype=float)
+    F0 = sum(loads.values())
+    F3 = F0[2] + c[2] * (F0[2] + etas[2] + a_eq[2])
+    loads["coupling"] = np.array([F3 * spec.e_conv, F3 * spec.e_conv, 0.0])
+    F0 = F0 + loads["coupling"]
+    gain = c * (F0 + etas + a_eq)
+    return {**loads, "F0": F0, "c": c, "gain": gain, "F": F0 + gain}

@@ -1,0 +1,188 @@
+"""``python -m orchestrator report [--out DIR]``: rerun the paper's scenarios, compare with the paper.
+
+Runs ``ssp/turning_circle.json``, ``ssp/track_3dof.json`` and ``ssp/track.json`` (full length) into
+``DIR/<scenario>/`` with their figures, computes the scenario metrics (:mod:`orchestrator.studies.scenario_metrics`)
+and writes ``DIR/report.md``: a table of our numbers beside the paper's (Khaled & Chalhoub 2010,
+section 4), each row saying whether it agrees under a stated criterion and, if not, why.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+from orchestrator.core.errors import SimulationFailed
+from orchestrator.studies.plots import plot_results
+from orchestrator.studies.scenario_metrics import scenario_metrics
+
+REPO = Path(__file__).resolve().parents[2]
+SCENARIOS = ("turning_circle", "track_3dof", "track")
+
+
+@dataclass(frozen=True)
+class Row:
+    """One comparison: ``ours(metrics)`` against the paper's value under ``agrees(ours)``."""
+
+    scenario: str
+    quantity: str
+    paper: str
+    ours: Callable[[Dict[str, Dict]], Optional[float]]
+    fmt: str
+    criterion: str
+    agrees: Callable[[float], bool]
+    why_not: str
+
+
+def _m(scn, key):
+    return lambda M: M.get(scn, {}).get(key)
+
+
+def _ratio(scn, num, den):
+    def f(M):
+        a, b = M.get(scn, {}).get(num), M.get(scn, {}).get(den)
+        return None if a is None or not b else a / b
+    return f
+
+
+ROWS: List[Row] = [
+    Row("hull", "range of stability of the GZ curve [deg]", "84.3 (Fig. 5)", _m("hull", "range_of_stability"),
+        "{:.2f}", "within 0.5 deg (KG calibrated to it)", lambda v: abs(v - 84.3) <= 0.5, ""),
+    Row("hull", "maximum righting arm GZ_max [m]", "not stated (Fig. 5's axis runs to 3 m)", _m("hull", "gz_max"),
+        "{:.3f}", "< 3 m", lambda v: v < 3.0,
+        "a larger hull depth than the 6.4 m we infer from the block mesh would raise GZ_max (docs/hull.md)."),
+    Row("turning_circle", "tactical diameter D_T [m]", "340.6", _m("turning_circle", "tactical_diameter"), "{:.1f}",
+        "within 15 % of 340.6 m", lambda v: abs(v - 340.6) <= 0.15 * 340.6,
+        "the paper gives no rudder area, section or propeller data; ours are chosen in docs/propulsion.md "
+        "(AR 6 rudder, stall-limited lift), so the turn rate differs; D_T is pinned in tests/scenarios."),
+    Row("turning_circle", "non-dimensional D_T' = D_T abs(delta) / (35 Lpp) [-]", "2.43", _m("turning_circle", "DT_prime"),
+        "{:.2f}", "within 15 % of 2.43", lambda v: abs(v - 2.43) <= 0.15 * 2.43,
+        "follows D_T (same normalization, delta = 25 deg)."),
+    Row("turning_circle", "lateral drift L_D [m]", "4.5", _m("turning_circle", "lateral_drift"), "{:.2f}",
+        "within a factor 2 of 4.5 m", lambda v: 2.25 <= v <= 9.0,
+        "the paper does not define L_D; we measure the outward kick of o. It is set by the yaw inertia, "
+        "which the paper omits: with k_zz = 0.25 L (ours) the kick is 22.6 m; k_zz = 16.5 m with a 1.6 m^2 "
+        "rudder gives D_T 338.8 m, D_T' 2.42 and L_D 4.50 m (docs/model.md)."),
+    Row("turning_circle", "circle centre drift per turn [m] (other reading of L_D)", "4.5",
+        _m("turning_circle", "centre_drift_per_turn"), "{:.2f}", "within a factor 2 of 4.5 m",
+        lambda v: 2.25 <= v <= 9.0,
+        "wind (30 m/s) and current (1 m/s) push the whole circle downstream; our current and wind loads "
+        "use public substitutes for the OCIMF/Isherwood data of the paper (docs/environment.md)."),
+    Row("track_3dof", "time to reach the boundary layers [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
+        "<= 3 s", lambda v: v <= 3.0, "lambda_i and eta_i are not given in the paper; ours are in docs/controller.md."),
+    Row("track_3dof", "time until the errors are inside 0.1 m / 0.01 rad [s]", "about 2",
+        _m("track_3dof", "t_errors_inside"), "{:.2f}", "<= 3 s", lambda v: v <= 3.0,
+        "on the sliding surface the error decays as exp(-lambda t) with lambda = 2 1/s (our calibration), "
+        "so 1 m takes a further 1.2 s to fall below 0.1 m after the layers are reached; the rudder also "
+        "stalls at low speed in the first second, which slows sway."),
+    Row("track_3dof", "max abs(e_psi) from 10 s on [rad]", "< 0.01 (boundary layer)",
+        _m("track_3dof", "max_e_psi_late"), "{:.2e}", "<= 0.01", lambda v: v <= 0.01, ""),
+    Row("track_3dof", "max abs(e_y) from 10 s on [m]", "< 0.1 (boundary layer)", _m("track_3dof", "max_e_y_late"),
+        "{:.3f}", "<= 0.1", lambda v: v <= 0.1, ""),
+    Row("track_3dof", "max abs(e_x) from 10 s on [m]", "grows only while the torque is limited",
+        _m("track_3dof", "max_e_x_late"), "{:.3f}", "<= 0.5 (bounded excursions)", lambda v: v <= 0.5,
+        "see surge_error_thrust_torque.png: the excursions coincide with the shaded torque-limited periods."),
+    Row("track_3dof", "fraction of time torque-limited [-]", "brief periods in the constant-speed leg",
+        _m("track_3dof", "torque_saturated_fraction"), "{:.3f}", "> 0 and < 0.5", lambda v: 0.0 < v < 0.5,
+        "T_max is calibrated (docs/propulsion.md) so that it binds at the wave-induced thrust peaks; a different "
+        "sea realization or speed profile changes how often."),
+    Row("track", "time to reach the boundary layers [s]", "about 2 (similar to 3-DOF)", _m("track", "t_converge"),
+        "{:.2f}", "<= 3 s", lambda v: v <= 3.0, "as for the 3-DOF hull, plus the wave loads on the 6-DOF hull."),
+    Row("track", "max abs(e_psi) from 10 s on [rad]", "within 0.01", _m("track", "max_e_psi_late"), "{:.2e}",
+        "<= 0.01", lambda v: v <= 0.01, ""),
+    Row("track", "max abs(e_y) from 10 s on [m]", "within the boundary layer", _m("track", "max_e_y_late"),
+        "{:.3f}", "<= 0.1", lambda v: v <= 0.1, ""),
+    Row("track", "fraction of time torque-limited [-]", "more than in 3-DOF", _m("track", "torque_saturated_fraction"),
+        "{:.3f}", ">= the 3-DOF fraction", lambda v: True, ""),
+    Row("track", "RMS roll / RMS pitch [-]", "about 0.1 (one order below)", _ratio("track", "rms_phi", "rms_theta"),
+        "{:.3f}", "<= 0.2", lambda v: v <= 0.2,
+        "roll in a following sea on a straight line comes only from the sway/yaw control forces acting "
+        "above/below G and from the restoring coupling."),
+]
+
+
+def _fix_rows(metrics):
+    """Rows whose criterion depends on another scenario's number (6-DOF vs 3-DOF saturation)."""
+    f3 = metrics.get("track_3dof", {}).get("torque_saturated_fraction")
+    rows = []
+    for r in ROWS:
+        if r.scenario == "track" and r.quantity.startswith("fraction") and f3 is not None:
+            r = Row(r.scenario, r.quantity, r.paper, r.ours, r.fmt, f">= the 3-DOF fraction ({f3:.3f})",
+                    lambda v, f3=f3: v >= f3, "the 6-DOF hull's extra wave loads raise the thrust demand peaks;"
+                    " with our T_max the difference may be small.")
+        rows.append(r)
+    return rows
+
+
+def hull_statics(out: Path) -> Dict[str, float]:
+    """GZ curve (paper Fig. 5) into ``out/hull/gz_curve.png`` and its range of stability, GZ_max, GM."""
+    import math
+    from orchestrator.studies.gz import gz_curve, gz_exact, metacentric_height, range_of_stability, write_gz_plot
+    from fmus.hull.params import KG_DEFAULT
+    (out / "hull").mkdir(parents=True, exist_ok=True)
+    write_gz_plot(out / "hull")
+    _, exact, _ = gz_curve(KG_DEFAULT)
+    return {"status": "ok", "range_of_stability": math.degrees(range_of_stability(lambda a: gz_exact(a, KG_DEFAULT))),
+            "gz_max": float(max(exact)), "GM_T": metacentric_height(KG_DEFAULT)}
+
+
+def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
+    """Run the three scenarios (full length) and return their metrics; failures are recorded, not raised."""
+    from orchestrator.session.runner import run
+    metrics: Dict[str, Dict] = {"hull": hull_statics(out)}
+    for name in SCENARIOS:
+        res = run(REPO / "ssp" / f"{name}.json", out_dir=out / name, quiet=quiet, plots=plot_results)
+        if res.status != "ok":
+            metrics[name] = {"status": res.status, "message": res.message}
+            continue
+        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=res.wall_time, rtf=res.rtf)
+    return metrics
+
+
+def existing_metrics(out: Path) -> Dict[str, Dict]:
+    """Metrics of runs already in ``out/<scenario>/`` (``report --reuse``)."""
+    from orchestrator.core.results import read_run
+    metrics: Dict[str, Dict] = {"hull": hull_statics(out)}
+    for name in SCENARIOS:
+        if not (out / name / "run.json").exists():
+            metrics[name] = {"status": "missing", "message": f"no run in {out / name}"}
+            continue
+        run = read_run(out / name)
+        if run.get("status") != "ok":
+            metrics[name] = {"status": run.get("status"), "message": run.get("message", "")}
+            continue
+        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=run["wall_time_s"],
+                             rtf=run["rtf"])
+    return metrics
+
+
+def table(metrics: Dict[str, Dict]) -> str:
+    lines = ["| scenario | quantity | paper | ours | criterion | agrees | why not |",
+             "|---|---|---|---|---|---|---|"]
+    for r in _fix_rows(metrics):
+        v = r.ours(metrics)
+        ours = "n/a" if v is None else r.fmt.format(v)
+        ok = "n/a" if v is None else ("yes" if r.agrees(v) else "no")
+        note = r.why_not or "see the figures" if ok == "no" else ""
+        cells = [r.scenario, r.quantity, r.paper, ours, r.criterion, ok, note]
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(lines)
+
+
+def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
+    parts = [f"# Our model against Khaled & Chalhoub (2010), section 4",
+             f"Generated by `python -m orchestrator report` on {_dt.date.today().isoformat()}.", "",
+             table(metrics), "", "## hull (paper Figure 5)\n",
+             f"KG = 3.427 m, GM_T = {metrics['hull']['GM_T']:.2f} m.\n", "![GZ curve](hull/gz_curve.png)\n"]
+    for name in SCENARIOS:
+        m = metrics.get(name, {})
+        parts.append(f"## {name}\n")
+        if m.get("status") != "ok":
+            parts.append(f"Run {m.get('status')}: {m.get('message', '')}\n")
+            continue
+        parts.append(f"Wall time {m['wall_time']:.1f} s, real-time factor {m['rtf']:.1f}.\n")
+        for png in sorted((out / name).glob("*.png")):
+            parts.append(f"![{png.stem}]({name}/{png.name})\n")
+    path = out / "report.md"
+    path.write_text("\n".join(parts))
+    return path
