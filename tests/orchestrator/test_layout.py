@@ -65,6 +65,7 @@ def test_fmus_holds_only_what_the_fmus_import():
     assert sorted(set(package_modules(FMUS_DIR)) - reached) == []       # no tooling
     assert foreign_imports(reached, FMUS_DIR, "orchestrator") == {}
     assert foreign_imports(reached, FMUS_DIR, "matplotlib") == {}
+    assert foreign_imports(reached, FMUS_DIR, "scipy") == {}             # numpy-only run time
 
 
 def test_the_closure_follows_lazy_and_relative_imports(tmp_path):

@@ -1,6 +1,6 @@
 """Hydrodynamic database of the barge: Capytaine results, loader, radiation-memory models.
 
-Usage (numpy/scipy only; Capytaine is needed only to regenerate the data file)::
+Usage (numpy only; Capytaine is needed only to regenerate the data file)::
 
     from fmus.hull.hydrodb import load_database
     db = load_database()

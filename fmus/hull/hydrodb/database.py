@@ -1,4 +1,4 @@
-"""The typed, validated hydrodynamic database (numpy/scipy only; no Capytaine at run time).
+"""The typed, validated hydrodynamic database (numpy only; no Capytaine at run time).
 
 ``load_database(path=None)`` reads the data file (fileformat.py), validates it once (shapes,
 finite values, frame/units metadata) and caches the result per path. All quantities are in

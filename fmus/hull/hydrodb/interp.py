@@ -19,12 +19,14 @@ nearly real or imaginary; real/imag interpolation passes correctly through the s
 - above W: X(w) = X(W) * taper(w), taper = cos^2(pi/2 (w - W) / (W_CUT - W)) up to W_CUT = 1.25 W
   (3.5 rad/s, wavelength 5 m = L / 20 for the shipped file) and 0 beyond: waves much shorter than
   the hull give almost no net first-order force, and the BEM mesh cannot resolve them.
-Heading: periodic linear interpolation on the stored chi grid (5 deg). Pure numpy/scipy.
+Heading: periodic linear interpolation on the stored chi grid (5 deg). numpy only (the PCHIP is
+:mod:`fmus.hull.hydrodb.pchip`, scipy's algorithm written out): the FMUs run without scipy.
 """
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+
+from fmus.hull.hydrodb.pchip import Pchip
 
 N_TAIL_FIT = 4        #: computed points used to fit the 1/w^2 damping tail
 CUT_FACTOR = 1.25     #: excitation is zero above CUT_FACTOR * omega_max
@@ -54,8 +56,8 @@ class FrequencyTables:
         self.omega, self.A_inf = np.asarray(omega), np.asarray(A_inf)
         self.w_max = float(omega[-1])
         w0 = np.concatenate([[0.0], omega])
-        self._A = PchipInterpolator(w0, np.concatenate([A_0[None], A]), axis=0)
-        self._B = PchipInterpolator(w0, np.concatenate([np.zeros((1, 6, 6)), B]), axis=0)
+        self._A = Pchip(w0, np.concatenate([A_0[None], A]))
+        self._B = Pchip(w0, np.concatenate([np.zeros((1, 6, 6)), B]))
         self._A_last = A[-1]
         self.b2, self.b4 = damping_tail(np.asarray(omega), np.asarray(B))
 
