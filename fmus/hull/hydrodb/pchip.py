@@ -62,16 +62,19 @@ class Pchip:
         t = (d[:-1] + d[1:] - 2.0 * slope) / h
         self.x = x
         self.c = np.stack([t / h, (slope - d[:-1]) / h - t, d[:-1], y[:-1]])   # (4, n-1, ...)
+        self._shape = y.shape[1:]
+        self._rows = np.ascontiguousarray(np.moveaxis(self.c, 0, 1).reshape(len(x) - 1, 4, -1))
 
     def __call__(self, xi) -> np.ndarray:
         """Values at xi: shape xi.shape + y.shape[1:]."""
         xi = np.asarray(xi, dtype=float)
         flat = xi.reshape(-1)
-        j = np.clip(np.searchsorted(self.x, flat, side="right") - 1, 0, len(self.x) - 2)
-        s = (flat - self.x[j]).reshape((-1,) + (1,) * (self.c.ndim - 2))
-        c0, c1, c2, c3 = self.c[:, j]
+        j = np.searchsorted(self.x, flat, side="right") - 1
+        j = np.minimum(np.maximum(j, 0), len(self.x) - 2)      # end cubics extrapolate
+        s = (flat - self.x[j])[:, None]
+        rows = self._rows[j]                                      # (m, 4, k): c0..c3 per point
         s2 = s * s
-        out = c3 + c2 * s
-        out = out + c1 * s2
-        out = out + c0 * (s2 * s)
-        return out.reshape(xi.shape + self.c.shape[2:])
+        out = rows[:, 3] + rows[:, 2] * s
+        out += rows[:, 1] * s2
+        out += rows[:, 0] * (s2 * s)
+        return out.reshape(xi.shape + self._shape)
