@@ -32,3 +32,13 @@ def test_registered_and_discovered_groups(monkeypatch, capsys):
     mine, bad = (out[n] for n in names if n.endswith(("my_bench", "broken")))
     assert mine == [("thing", 1.5, "ms")]
     assert bad[0][0] == "FAILED: RuntimeError: no data" and math.isnan(bad[0][1])   # reported, not raised
+
+
+def test_startup_benchmark_rows_and_that_only_the_old_variant_has_scipy():
+    from orchestrator.studies import startup_bench
+    rows = {label: (v, u) for label, v, u in startup_bench.run_benchmarks(repeats=1)}
+    times = [v for l, (v, u) in rows.items() if u == "s"]
+    assert len(times) == 2 and all(math.isfinite(t) and t > 0 for t in times)
+    assert rows["track: numpy-only run imported scipy (0 = no)"][0] == 0.0
+    _, scipy_before = startup_bench.startup_seconds(startup_bench.OLD_IMPORTS)
+    assert scipy_before                                       # the comparison variant really loads it
