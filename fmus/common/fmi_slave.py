@@ -21,7 +21,12 @@ Protocol every FMU follows (docs/interfaces.md):
   turns these into real FMI units.
 * ``direct_feedthrough`` (class attribute) tells the build whether outputs depend directly on
   inputs at the same instant; False (e.g. the hull, whose outputs are states) lets a master order
-  Gauss-Seidel steps without reporting a false algebraic loop.
+  Gauss-Seidel steps without reporting a false algebraic loop. With feedthrough, an input (or a
+  tunable parameter) set at a communication point shows in the outputs read at that point: they are
+  recomputed lazily on the first get after the set.
+* The FMI 2.0 call rules (:mod:`fmus.common.fmi_rules`) are checked on every call; a forbidden call
+  is logged and answered with fmi2Error, never raised into pythonfmu (which would lose the instance).
+* The whole internal state can be saved, restored and serialized (:mod:`fmus.common.fmu_state`).
 """
 from __future__ import annotations
 
@@ -35,13 +40,20 @@ from pythonfmu.enums import Fmi2Status
 from pythonfmu import Real, Integer, Boolean, String
 from pythonfmu.default_experiment import DefaultExperiment
 
+from fmus.common import fmi_rules as rules
+from fmus.common.fmi_rules import CallRuleError, ErrorSignal
+from fmus.common.fmi_access import ValueAccess
+from fmus.common.fmu_state import StateMixin
+
 _TYPES = {float: Real, int: Integer, bool: Boolean, str: String}
 
 
-class ShipSlave(Fmi2Slave):
+class ShipSlave(StateMixin, ValueAccess, Fmi2Slave):
     """Base class of the project's FMUs: declarative variables, validated setup, guarded steps."""
 
     direct_feedthrough: bool = True
+    #: parameters declared ``tunable`` (may change after initialization; :meth:`retune` applies them)
+    TUNABLE: frozenset = frozenset()
     #: FMU default experiment (start, stop, step) used by fmpy.simulate_fmu and other tools.
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=10.0, step_size=0.05)
 
@@ -50,33 +62,46 @@ class ShipSlave(Fmi2Slave):
         self._inputs: List[str] = []
         self._outputs: List[str] = []
         self._parameters: List[str] = []
+        self._tunable: set = set()
         self.model = None
         self.time = 0.0
         self._t0 = 0.0
         self._step_index = 0
+        self._state = rules.INSTANTIATED
         self._in_init = False
         self._dirty_params = True
         self._dirty_inputs = True
+        self._stale_outputs = False
         self._parameter_vrs: set = set()
+        self._by_type: Dict[type, set] = {Real: set(), Integer: set(), Boolean: set(), String: set()}
         self._real_attr: Dict[int, str] = {}          # vr -> attribute of a declared Real
         self._real_getters: Dict[Tuple[int, ...], Callable] = {}
         self._real_setters: Dict[Tuple[int, ...], Any] = {}
         self._real_in: List[str] = []
         self._real_out: List[str] = []
+        self._signal = None
+        if not self.author:
+            self.author = "shipfmu contributors"
+        if not self.description:       # the model description's description: the class docstring
+            self.description = " ".join((type(self).__doc__ or type(self).__name__).split())
+        self.last_failure = None    # the exception of the last failed call, if any
 
     # ---- declaration -------------------------------------------------------------------------
-    def declare(self, name: str, causality: str, start: Any, description: str) -> None:
+    def declare(self, name: str, causality: str, start: Any, description: str, tunable: bool = False) -> None:
         """Declare one scalar variable stored as attribute ``name``.
 
-        ``causality`` is ``"input"``, ``"output"`` or ``"parameter"``; the FMI type follows
+        ``causality`` is ``"input"``, ``"output"`` or ``"parameter"`` (``tunable`` parameters may
+        be changed after initialization; :meth:`retune` applies them); the FMI type follows
         ``type(start)`` (float -> Real, int -> Integer, bool -> Boolean, str -> String).
         """
         kind = bool if isinstance(start, bool) else type(start)
         cls = _TYPES[kind]
+        tunable = tunable or name in self.TUNABLE
         setattr(self, name, start)
         kw: Dict[str, Any] = {"description": description}
         if causality == "parameter":
-            kw.update(causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed)
+            kw.update(causality=Fmi2Causality.parameter,
+                      variability=Fmi2Variability.tunable if tunable else Fmi2Variability.fixed)
             self._parameters.append(name)
         elif causality == "input":
             kw.update(causality=Fmi2Causality.input)
@@ -92,8 +117,11 @@ class ShipSlave(Fmi2Slave):
             raise ValueError(f"unknown causality {causality!r} for {name}")
         var = cls(name, start=start, **kw)
         self.register_variable(var)
+        self._by_type[cls].add(var.value_reference)
         if causality == "parameter":
             self._parameter_vrs.add(var.value_reference)
+            if tunable:
+                self._tunable.add(name)
         if cls is Real:
             self._real_attr[var.value_reference] = name
             if causality == "input":
@@ -122,6 +150,11 @@ class ShipSlave(Fmi2Slave):
     def start_state(self) -> None:
         """Optional: (re)initialize state that depends on the inputs at the start time."""
 
+    def retune(self) -> None:
+        """Apply tunable parameters changed after initialization (default: rebuild the model,
+        right for memoryless models; a model with state must override it)."""
+        self.setup_model()
+
     def compute_outputs(self, t: float) -> None:  # pragma: no cover - abstract
         """Set every output attribute for time ``t`` from the state and current inputs."""
         raise NotImplementedError
@@ -132,12 +165,16 @@ class ShipSlave(Fmi2Slave):
 
     # ---- FMI callbacks -------------------------------------------------------------------------
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        if self._state != rules.INSTANTIATED:
+            return self._call_error(f"fmi2SetupExperiment: called in state '{self._state}'")
         self._t0 = float(start_time)
         self.time = self._t0
         self._step_index = 0
 
     def enter_initialization_mode(self):
-        self._in_init = True
+        if self._rule(rules.check_transition, "fmi2EnterInitializationMode", self._state):
+            self._state = rules.INITIALIZATION
+            self._in_init = True
 
     def _initialize(self) -> None:
         """Build the model if a parameter changed, then the start state and outputs at t0."""
@@ -157,79 +194,36 @@ class ShipSlave(Fmi2Slave):
                 self._dirty_params = True
 
     def exit_initialization_mode(self):
+        if not self._rule(rules.check_transition, "fmi2ExitInitializationMode", self._state):
+            return
         self._in_init = False
         try:
             self._initialize()
             self._check_outputs(self._t0)
         except Exception as exc:  # noqa: BLE001 - reported through the FMI logger
+            self._in_init = True
             self._fail(exc, "initialization")
-            raise
-
-    # ---- value access: outputs follow what was set while in initialization mode ---------------
-    def _mark(self, vrs) -> None:
-        if any(vr in self._parameter_vrs for vr in vrs):
-            self._dirty_params = True
-        self._dirty_inputs = True
-
-    def get_real(self, vrs):
-        if self._in_init:
-            self._refresh_in_init()
-        key = tuple(vrs)
-        try:
-            getter = self._real_getters[key]
-        except KeyError:
-            names = [self._real_attr.get(vr) for vr in key]
-            getter = self._real_getters[key] = _tuple_getter(names) if None not in names else False
-        if getter is False:            # not all declared Reals: pythonfmu's checks and errors
-            return super().get_real(vrs)
-        return [float(v) for v in getter(self)]
-
-    def get_integer(self, vrs):
-        self._refresh_in_init()
-        return super().get_integer(vrs)
-
-    def get_boolean(self, vrs):
-        self._refresh_in_init()
-        return super().get_boolean(vrs)
-
-    def set_real(self, vrs, values):
-        key = tuple(vrs)
-        try:
-            plan = self._real_setters[key]
-        except KeyError:
-            names = [self._real_attr.get(vr) for vr in key]
-            plan = (names, any(vr in self._parameter_vrs for vr in key)) if None not in names else False
-            self._real_setters[key] = plan
-        if plan is False:              # not all declared Reals: pythonfmu's checks and errors
-            super().set_real(vrs, values)
-            self._mark(vrs)
+            self._flag()
             return
-        names, has_parameter = plan
-        for name, value in zip(names, values):
-            setattr(self, name, value)
-        self._dirty_inputs = True
-        if has_parameter:
-            self._dirty_params = True
+        self._state = rules.STEPPING
 
-    def set_integer(self, vrs, values):
-        super().set_integer(vrs, values)
-        self._mark(vrs)
-
-    def set_boolean(self, vrs, values):
-        super().set_boolean(vrs, values)
-        self._mark(vrs)
-
-    def set_string(self, vrs, values):
-        super().set_string(vrs, values)
-        self._mark(vrs)
+    def terminate(self):
+        if self._rule(rules.check_transition, "fmi2Terminate", self._state):
+            self._state = rules.TERMINATED
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        if not self._rule(rules.check_step, self._state, current_time, step_size):
+            return False
         try:
+            if self._dirty_params:
+                self.retune()
+                self._dirty_params = False
             self._check_inputs()
             self.advance(float(current_time), float(step_size))
             self._step_index += 1
             self.time = float(current_time) + float(step_size)
             self.compute_outputs(self.time)
+            self._stale_outputs = False
             self._check_outputs(self.time)
         except Exception as exc:  # noqa: BLE001
             self._fail(exc, f"t={current_time:g}")
@@ -237,6 +231,25 @@ class ShipSlave(Fmi2Slave):
         return True
 
     # ---- guards -------------------------------------------------------------------------------
+    def _rule(self, check: Callable, *args) -> bool:
+        """Run a rule check; a violation is logged and flagged (fmi2Error). True if allowed."""
+        try:
+            check(*args)
+        except CallRuleError as exc:
+            self._call_error(str(exc))
+            return False
+        return True
+
+    def _flag(self) -> None:
+        if self._signal is None:
+            self._signal = ErrorSignal(self.resources, type(self).__name__)
+        self._signal.flag()
+
+    def _call_error(self, message: str) -> None:
+        """Log ``message`` at error level and make the current call return fmi2Error."""
+        self.log(f"{self.instance_name} ({type(self).__name__}): {message}", Fmi2Status.error)
+        self._flag()
+
     def _check_inputs(self) -> None:
         bad = _first_non_finite(self, self._real_in)
         if bad is not None:
@@ -248,18 +261,16 @@ class ShipSlave(Fmi2Slave):
             raise FloatingPointError(f"output {bad} = {getattr(self, bad)!r} is not finite at t={t:g} "
                                      "(state diverged)")
 
+    @property
+    def error_count(self) -> int:
+        """Calls answered with fmi2Error so far (rule violations and failed initializations)."""
+        return 0 if self._signal is None else self._signal.count
+
     def _fail(self, exc: Exception, where: str) -> None:
+        self.last_failure = exc
         msg = f"{self.instance_name} ({type(self).__name__}) {where}: {exc}"
         self.log(msg, Fmi2Status.error)
         self.log(traceback.format_exc(), Fmi2Status.ok, category="logAll")
-
-
-def _tuple_getter(names: Sequence[str]) -> Callable:
-    """``obj -> tuple`` of the attributes ``names`` (attrgetter returns a scalar for one name)."""
-    if len(names) == 1:
-        name = names[0]
-        return lambda obj: (getattr(obj, name),)
-    return attrgetter(*names) if names else (lambda obj: ())
 
 
 def _first_non_finite(obj, names: Sequence[str]):

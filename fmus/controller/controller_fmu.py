@@ -38,7 +38,7 @@ OUTPUTS = (
     ("v_d", "desired sway velocity [m/s]"), ("r_d", "desired yaw rate [rad/s]"))
 _SMC, _TRJ, _NOM = SmcParams(), TrajectoryParams(), NominalParams()
 _ALC, _TRN = AllocationParams(), TurningCircleParams()
-_U3 = (("m/s", "m/s", "rad/s"), ("m/s2", "m/s2", "rad/s2"))
+_U3 = (("m/s", "m/s", "rad/s"), ("m/s^2", "m/s^2", "rad/s^2"))
 _DOF = ("surge", "sway", "yaw")
 PARAMETERS = (
     ("mode", "smc", "operating mode: smc | turning_circle [-]"),
@@ -62,7 +62,7 @@ PARAMETERS = (
     ("A11", _NOM.A11, "nominal surge added mass [kg]"),
     ("A22", _NOM.A22, "nominal sway added mass [kg]"),
     ("A66", _NOM.A66, "nominal yaw added inertia [kg m^2]"),
-    ("A26", _NOM.A26, "nominal sway-yaw added mass coupling [kg.m]"),
+    ("A26", _NOM.A26, "nominal sway-yaw added mass coupling [kg m]"),
     ("b_u", _NOM.b_u, "nominal surge damping rate [1/s]"),
     ("b_v", _NOM.b_v, "nominal sway damping rate [1/s]"),
     ("b_r", _NOM.b_r, "nominal yaw damping rate [1/s]"),

@@ -70,6 +70,8 @@ class Environment(ShipSlave):
     """Irregular waves, wind and current acting on the barge [N, N m] (memoryless)."""
 
     direct_feedthrough = True
+    #: wind and current may change during a run (the model is memoryless: retune rebuilds it)
+    TUNABLE = frozenset({"V_wind", "beta_wind", "V_current", "beta_current"})
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -1,33 +1,32 @@
-"""Build pythonfmu FMUs with the whole ``fmus`` package bundled, and detect stale builds.
+"""Build pythonfmu FMUs from ``fmus/<name>/<name>_fmu.py`` and detect stale builds.
 
 ``ensure_built(name)`` builds ``fmus/<name>/<name>_fmu.py`` into ``build/fmus/<name>.fmu`` unless
-the FMU there carries the same source hash. The hash (sha256) covers every bundled file of ``fmus/``
-(sorted relative paths and bytes), the main script, pythonfmu's version, :data:`BUILD_FORMAT` and
-the build's own post-processing sources (build.py, mdpost.py, units.py);
-it is stored in the FMU as ``resources/source_hash.txt``. A stale FMU matters because a module already
-imported by the host wins over the FMU's bundled copy (fmi-notes.md): source and FMU must agree.
+the FMU there carries the same source hash. Each FMU carries only the modules its main script
+imports and their packages' data, as a package named after a hash of exactly those files
+(:mod:`orchestrator.fmubuild.bundle`: FMUs in one process share ``sys.modules``, so the name keeps
+one FMU from running another's code). The source hash (sha256) covers those files, the main
+script, pythonfmu's version, :data:`BUILD_FORMAT` and the build's own sources; it is stored in the
+FMU as ``resources/source_hash.txt``.
 
-After pythonfmu's build the modelDescription.xml is rewritten (:mod:`orchestrator.fmubuild.mdpost`): FMI 2
-units from the descriptions' ``[unit]``, and ``dependencies=""`` on the outputs when the wrapper
-class has ``direct_feedthrough = False``. pythonfmu generates a fresh GUID (uuid1) per build.
+After pythonfmu's build the modelDescription.xml is rewritten (:mod:`orchestrator.fmubuild.mdpost`):
+FMI 2 units, the measured model structure (:mod:`orchestrator.fmubuild.dependencies`), the FMU-state
+capabilities and ``modelName`` = the file stem. pythonfmu generates a fresh GUID (uuid1) per build.
 Beside each FMU the build writes ``<modelName>_OspModelDescription.xml`` (OSP-IS variable groups,
-:mod:`orchestrator.formats.osp`). Excluded from the bundle: ``__pycache__``, ``*.pyc``, editor/test caches and raw hydrodynamic caches
-(``fmus/hull/hydrodb/{cache,raw}/``); ``fmus/hull/data/`` is kept.
+:mod:`orchestrator.formats.osp`).
 """
 from __future__ import annotations
 
-import fnmatch
 import hashlib
 import os
-import shutil
 import sys
 import tempfile
 import warnings
 import zipfile
 from pathlib import Path
-from typing import Iterator, List, Optional
+from typing import List, Optional
 
 from orchestrator.core.errors import BadInput, OrchestratorError
+from orchestrator.fmubuild.bundle import bundle_files, stage
 
 REPO = Path(__file__).resolve().parents[2]
 FMUS_DIR = REPO / "fmus"
@@ -36,37 +35,22 @@ HASH_ENTRY = "resources/source_hash.txt"
 #: bump when the post-processing changes, so existing builds become stale
 BUILD_FORMAT = "orchestrator-build-1"
 _HERE = Path(__file__).resolve().parent
-_BUILD_SOURCES = (_HERE / "build.py", _HERE / "mdpost.py", _HERE.parent / "core" / "units.py")
-EXCLUDE_DIRS = {"__pycache__", ".pytest_cache", ".ipynb_checkpoints", ".mypy_cache"}
-EXCLUDE_REL_DIRS = {"hull/hydrodb/cache", "hull/hydrodb/raw"}
-EXCLUDE_FILES = ("*.pyc", "*.pyo", "*~", "*.swp", ".DS_Store")
-
-
+_BUILD_SOURCES = (_HERE / "build.py", _HERE / "mdpost.py", _HERE / "dependencies.py", _HERE / "bundle.py",
+                  _HERE / "imports.py",
+                  _HERE.parent / "core" / "units.py")
 class BuildError(OrchestratorError):
     """pythonfmu failed to build an FMU (exit 1)."""
 
 
-def bundled_files(package_dir: Path = FMUS_DIR) -> Iterator[Path]:
-    """Files of ``package_dir`` that go into an FMU, sorted by relative path."""
-    out: List[Path] = []
-    for dirpath, dirnames, filenames in os.walk(package_dir):
-        rel_dir = Path(dirpath).relative_to(package_dir).as_posix()
-        dirnames[:] = sorted(d for d in dirnames if d not in EXCLUDE_DIRS and
-                             (f"{rel_dir}/{d}" if rel_dir != "." else d) not in EXCLUDE_REL_DIRS)
-        for f in filenames:
-            if not any(fnmatch.fnmatch(f, p) for p in EXCLUDE_FILES):
-                out.append(Path(dirpath) / f)
-    return iter(sorted(out, key=lambda p: p.relative_to(package_dir).as_posix()))
-
-
 def source_hash(script: Path, package_dir: Path = FMUS_DIR) -> str:
-    """sha256 over the bundled package files, the main script and the build format."""
+    """sha256 over the files the FMU carries (:func:`orchestrator.fmubuild.bundle.bundle_files`),
+    the main script, pythonfmu's version, the build format and the build's own sources."""
     import pythonfmu
     h = hashlib.sha256()
     h.update(f"{BUILD_FORMAT}\0pythonfmu {pythonfmu.__version__}\0".encode())
     for own in _BUILD_SOURCES:  # a change in the post-processing makes every build stale
         h.update(own.read_bytes() + b"\0")
-    for p in bundled_files(package_dir):
+    for p in bundle_files(script, package_dir):
         h.update(p.relative_to(package_dir).as_posix().encode() + b"\0")
         h.update(p.read_bytes() + b"\0")
     h.update(b"script\0" + script.name.encode() + b"\0" + Path(script).read_bytes())
@@ -88,42 +72,43 @@ def fmu_name(script: Path) -> str:
     return stem[:-4] if stem.endswith("_fmu") else stem
 
 
-def _stage_package(package_dir: Path, dest: Path) -> Path:
-    staged = dest / package_dir.name
-    for p in bundled_files(package_dir):
-        target = staged / p.relative_to(package_dir)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(p, target)
-    return staged
-
-
 def _feedthrough(script: Path) -> bool:
     from pythonfmu.builder import get_model_class
     return bool(getattr(get_model_class(script), "direct_feedthrough", True))
 
 
-def _pythonfmu_build(script: Path, staged: Path, out: Path) -> bool:
-    """Run pythonfmu's builder; returns the class's ``direct_feedthrough``."""
+def _dependencies(script: Path):
+    """Measured dependencies of a ShipSlave main script's class (None for other classes)."""
+    from pythonfmu.builder import get_model_class
+    from fmus.common.fmi_slave import ShipSlave
+    from orchestrator.fmubuild.dependencies import measure
+    cls = get_model_class(script)     # the staged copy: its ShipSlave is fmus_<hash>'s
+    return measure(cls) if any(b.__name__ == ShipSlave.__name__ for b in cls.__mro__) else None
+
+
+def _pythonfmu_build(script: Path, staged: Path, out: Path):
+    """Run pythonfmu's builder; returns the class's ``direct_feedthrough`` and its dependencies."""
     from pythonfmu.builder import FmuBuilder
     from orchestrator.fmubuild.mdpost import postprocess  # noqa: F401 (import errors surface before building)
     added = str(script.parent) not in sys.path
     try:
         FmuBuilder.build_FMU(script, dest=out, project_files=[staged])
-        return _feedthrough(script)
+        return _feedthrough(script), _dependencies(script)
     finally:
-        sys.modules.pop(script.stem, None)  # a later build must re-import changed source
+        for name in [m for m in sys.modules if m == script.stem or m.split(".")[0] == staged.name]:
+            sys.modules.pop(name)       # a later build must re-import changed source
         if added and str(script.parent) in sys.path:
             sys.path.remove(str(script.parent))
 
 
-def _rewrite(raw: Path, out: Path, feedthrough: bool, digest: str) -> None:
+def _rewrite(raw: Path, out: Path, feedthrough: bool, digest: str, deps=None) -> None:
     from orchestrator.fmubuild.mdpost import postprocess
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
         for item in zin.infolist():
             data = zin.read(item.filename)
             if item.filename == "modelDescription.xml":
-                data = postprocess(data, feedthrough, digest)
+                data = postprocess(data, feedthrough, digest, deps, out.stem)
             if item.filename != HASH_ENTRY:
                 zout.writestr(item.filename, data)
         zout.writestr(HASH_ENTRY, digest + "\n")
@@ -146,13 +131,13 @@ def build_script(script, out_dir, force: bool = False, package_dir: Path = FMUS_
         _osp_description(out, rewrite=False)
         return out
     with tempfile.TemporaryDirectory(prefix="orch_build_") as tmp:
-        staged = _stage_package(package_dir, Path(tmp))
+        staged_script, staged = stage(script, package_dir, Path(tmp) / "src")
         raw = Path(tmp) / "raw.fmu"
         try:
-            feedthrough = _pythonfmu_build(script, staged, raw)
+            feedthrough, deps = _pythonfmu_build(staged_script, staged, raw)
         except Exception as exc:  # noqa: BLE001 - pythonfmu raises anything the script raises
             raise BuildError(f"{script}: pythonfmu build failed: {type(exc).__name__}: {exc}") from exc
-        _rewrite(raw, out, feedthrough, digest)
+        _rewrite(raw, out, feedthrough, digest, deps)
     _osp_description(out, rewrite=True)
     return out
 

@@ -9,8 +9,13 @@ contract (docs/interfaces.md), whatever the FMU:
   ``LinearVelocity``, ``p q r`` -> ``AngularVelocity`` (OSP-IS has no "Position" group).
 
 A group holds the members the FMU has (in axis order), all of one causality; each variable
-carries its unit, declared in ``UnitDefinitions``. libcosim looks for the file named after the
-FMU's ``modelName`` beside the FMU (or beside ``OspSystemStructure.xml``).
+carries its unit, declared in ``UnitDefinitions``. OSP-IS reads a group's members as the x, y, z
+components by position, so a typed group is written only when its members are the first one, two
+or three axes; otherwise (``N_wind`` alone, ``psi`` alone) the members form a ``Generic`` group of
+the same name. Groups appear in the order the OSP-IS 1.0 schema's ``VariableGroups`` sequence
+requires (:data:`GROUP_ORDER`); :func:`check_model_description` checks a written file against
+those rules. libcosim looks for the file named after the FMU's ``modelName`` and the OSP validator
+after the FMU's file name: the build makes the two equal (``modelName`` = file stem).
 
 ``OspSystemStructure.xml`` (namespace :data:`NS_SS`, version 0.1) lists the simulators with
 their parameters as ``InitialValues``, the step as ``BaseStepSize``, a ``VariableGroupConnection``
@@ -38,6 +43,11 @@ KINEMATIC = (("LinearDisplacement", "linear_displacement", ("x", "y", "z")),
              ("AngularVelocity", "angular_velocity", ("p", "q", "r")))
 LOADS = (("Force", "force", ("X", "Y", "Z")), ("Torque", "torque", ("K", "M", "N")))
 Group = Tuple[str, str, Tuple[str, ...]]   # (OSP-IS type, group name, variables)
+#: the head of the OSP-IS 1.0 ``VariableGroupsType`` sequence (the groups this project writes)
+GROUP_ORDER = ("Generic", "Force", "Torque", "Voltage", "Pressure", "LinearVelocity", "AngularVelocity",
+               "Current", "VolumeFlowRate", "LinearDisplacement", "AngularDisplacement")
+#: typed groups whose 1-3 members are read as the x, y, z components
+AXIAL = frozenset(k for k, _, _ in KINEMATIC + LOADS)
 
 
 def to_bytes(root: ET.Element) -> bytes:
@@ -58,14 +68,20 @@ def variable_groups(model: ModelInfo) -> List[Group]:
     for kind, name, members in KINEMATIC:
         found = [m for m in members if m in have]
         if found and _uniform(model, found):
-            groups.append((kind, name, tuple(found)))
+            groups.append((_kind(kind, members, found), name, tuple(found)))
     sources = sorted({n.split("_", 1)[1] for n in have if "_" in n and n.split("_", 1)[0] in set("XYZKMN")})
     for src in sources:
         for kind, prefix, axes in LOADS:
-            found = [f"{a}_{src}" for a in axes if f"{a}_{src}" in have]
+            names = [f"{a}_{src}" for a in axes]
+            found = [n for n in names if n in have]
             if found and _uniform(model, found):
-                groups.append((kind, f"{prefix}_{src}", tuple(found)))
-    return groups
+                groups.append((_kind(kind, names, found), f"{prefix}_{src}", tuple(found)))
+    return sorted(groups, key=lambda g: GROUP_ORDER.index(g[0]))
+
+
+def _kind(kind: str, axes, found) -> str:
+    """``kind`` when ``found`` are the first len(found) of ``axes`` (x; x, y; x, y, z), else Generic."""
+    return kind if list(found) == list(axes[:len(found)]) else "Generic"
 
 
 def _unit_definitions(parent: ET.Element, units: List[str]) -> None:
@@ -189,3 +205,4 @@ def osp_members(system: System, sources: Dict[str, str]) -> Dict[str, bytes]:
         name = f"{folder}/{description_name(comp.model)}" if folder else description_name(comp.model)
         out[name] = to_bytes(model_description(comp.model))
     return out
+

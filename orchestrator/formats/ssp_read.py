@@ -22,7 +22,7 @@ import xml.etree.ElementTree as ET
 
 from orchestrator.core.errors import BadInput
 from orchestrator.formats.ssp_safe import inside, read_xml_file
-from orchestrator.formats.ssp_xml import (FMU_TYPE, NS, ORCH_ANNOTATION, OSP_ANNOTATION, VERSION_PATTERN,
+from orchestrator.formats.ssp_xml import (FMU_TYPE, NS, OLD_ORCH_NS, ORCH_ANNOTATION, OSP_ANNOTATION, VERSION_PATTERN,
                       identifier, parse_value, q)
 
 PREFIXED = ("ssd", "ssc", "ssv")
@@ -169,7 +169,7 @@ def experiment(root: ET.Element, where: str) -> Dict[str, Any]:
     anns = _one(root, "ssd:Annotations", where, required=False)
     for ann in [] if anns is None else anns.findall(q("ssc:Annotation")):
         if ann.get("type") == ORCH_ANNOTATION:
-            for e in ann.iter(f"{{{NS['orch']}}}Experiment"):
+            for e in _orch(ann, "Experiment"):
                 exp["algorithm"] = e.get("algorithm", exp["algorithm"])
     return exp
 
@@ -179,9 +179,14 @@ def recorded(root: ET.Element) -> Optional[List[str]]:
     anns = root.find(q("ssd:Annotations"))
     for ann in [] if anns is None else anns.findall(q("ssc:Annotation")):
         if ann.get("type") == ORCH_ANNOTATION:
-            for rec in ann.iter(f"{{{NS['orch']}}}Record"):
-                return [v.get("name", "") for v in rec.iter(f"{{{NS['orch']}}}Variable")]
+            for rec in _orch(ann, "Record"):
+                return [v.get("name", "") for v in rec if v.tag.endswith("}Variable")]
     return None
+
+
+def _orch(ann: ET.Element, tag: str) -> List[ET.Element]:
+    """Our annotation's ``tag`` elements, in the current namespace or an older one."""
+    return [e for ns in (NS["orch"],) + OLD_ORCH_NS for e in ann.iter(f"{{{ns}}}{tag}")]
 
 
 def ssd_to_wiring(ssd: Path, where: str) -> Dict[str, Any]:

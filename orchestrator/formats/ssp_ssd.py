@@ -62,8 +62,8 @@ def _connectors(comp_el: ET.Element, inst: str, model: ModelInfo, names: Iterabl
         sub(el, f"ssc:{var.type}", **({"unit": var.unit} if var.type == "Real" and var.unit else {}))
 
 
-def parameter_set(name: str, values: Dict[str, object], where: str) -> ET.Element:
-    """An ``ssv:ParameterSet`` element holding typed ``values``."""
+def parameter_set(name: str, values: Dict[str, object], where: str, units: Dict[str, str] = None) -> ET.Element:
+    """An ``ssv:ParameterSet`` element holding typed ``values`` (Reals with their ``units``)."""
     pset = ET.Element(q("ssv:ParameterSet"), {"version": SSP_VERSION, "name": name})
     params = sub(pset, "ssv:Parameters")
     for key, value in values.items():
@@ -71,15 +71,17 @@ def parameter_set(name: str, values: Dict[str, object], where: str) -> ET.Elemen
             vtype, text = value_element(value)
         except (TypeError, ValueError) as exc:
             raise BadInput(f"{where}: parameter {key}: {exc}") from None
-        sub(sub(params, "ssv:Parameter", name=key), f"ssv:{vtype}", value=text)
+        unit = (units or {}).get(key) if vtype == "Real" else None
+        sub(sub(params, "ssv:Parameter", name=key), f"ssv:{vtype}", value=text, **({"unit": unit} if unit else {}))
     return pset
 
 
-def _bindings(comp_el: ET.Element, inst: str, values: Dict[str, object], ssv: bool,
-              ssv_files: Dict[str, bytes], where: str) -> None:
+def _bindings(comp_el: ET.Element, comp, ssv: bool, ssv_files: Dict[str, bytes], where: str) -> None:
+    inst, values = comp.name, dict(comp.parameters)
     if not values:
         return
-    pset = parameter_set(PARAMETER_SET, values, f"{where}: components.{inst}")
+    units = {n: v.unit for n, v in comp.model.variables.items() if v.type == "Real" and v.unit}
+    pset = parameter_set(PARAMETER_SET, values, f"{where}: components.{inst}", units)
     binds = sub(comp_el, "ssd:ParameterBindings")
     if ssv:
         rel = f"{SSV_DIR}/{inst}.ssv"
@@ -132,7 +134,7 @@ def build_ssd(system: System, sources: Dict[str, str], ssv: bool = False,
         _check_identifier(inst, "component name", where)
         comp_el = sub(elements, "ssd:Component", name=inst, type=FMU_TYPE, source=sources[inst])
         _connectors(comp_el, inst, comp.model, names[inst], where)
-        _bindings(comp_el, inst, dict(comp.parameters), ssv, ssv_files, where)
+        _bindings(comp_el, comp, ssv, ssv_files, where)
     if system.connections:
         conns = sub(sys_el, "ssd:Connections")
         for c in system.connections:

@@ -17,12 +17,15 @@ NS = {
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
-    "orch": "https://example.org/shipfmu/ssp-annotations",
+    # our own namespace: a URN, so that no web domain is claimed (read: the URN and the old placeholder)
+    "orch": "urn:x-shipfmu:ssp-annotations:1",
 }
 #: annotation type read by libcosim (step size of its fixed-step algorithm)
 OSP_ANNOTATION = "com.opensimulationplatform"
 #: our own annotation type (the master's algorithm); other tools ignore it
 ORCH_ANNOTATION = "org.shipfmu.orchestrator"
+#: namespaces of our annotation that older exports used (still read)
+OLD_ORCH_NS = ("https://example.org/shipfmu/ssp-annotations",)
 SSD_NAME = "SystemStructure.ssd"
 FMU_TYPE = "application/x-fmu-sharedlibrary"
 IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")

@@ -1,6 +1,7 @@
 """Conformance of every built FMU: what other FMI tools rely on (design.md section 7).
 
-Per FMU: ``fmpy validate`` reports no problem; outputs have ``initial="exact"``; non-Real variables
+Per FMU: ``fmpy validate`` reports no problem; outputs are ``initial="calculated"`` and listed in
+``InitialUnknowns``, and read right after initialization they are what the FMU computed; non-Real variables
 are not continuous; every variable has a description, Real descriptions end in ``[unit]`` and the
 unit is declared in ``UnitDefinitions`` with an SI ``BaseUnit``; a default experiment is declared;
 the FMU runs alone through ``fmpy.simulate_fmu`` with its default inputs over its default
@@ -37,11 +38,37 @@ def test_fmpy_validate_is_clean(fmu):
     assert validate_fmu(str(fmu)) == []
 
 
-def test_outputs_have_exact_initial_values(md):
-    bad = [v.name for v in md.modelVariables if v.causality == "output" and v.initial != "exact"]
-    assert bad == []
-    missing = [v.name for v in md.modelVariables if v.causality == "output" and v.start is None]
-    assert missing == []
+def test_outputs_are_calculated_and_listed_as_initial_unknowns(md):
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+    assert [v.name for v in outputs if v.initial != "calculated" or v.start is not None] == []
+    assert sorted(u.variable.name for u in md.initialUnknowns) == sorted(v.name for v in outputs)
+    knowns = {"input", "parameter"}
+    for u in md.initialUnknowns:                     # dependencies: inputs and exact parameters only
+        assert all(d.causality in knowns for d in u.dependencies), u.variable.name
+
+
+def test_outputs_after_initialization_are_what_the_declaration_says(fmu, md):
+    """Every output read right after exitInitializationMode: computed (not the old start 0) where
+    the FMU computes it, and consistent with its declared initial value where one is declared."""
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="init")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    in_init = {v.name: s.getReal([v.valueReference])[0] for v in md.modelVariables
+               if v.causality == "output" and v.type == "Real"}
+    s.exitInitializationMode()
+    after = {v.name: s.getReal([v.valueReference])[0] for v in md.modelVariables
+             if v.causality == "output" and v.type == "Real"}
+    s.terminate()
+    s.freeInstance()
+    assert after == in_init                          # what a tool reads in initialization mode holds
+    assert all(np.isfinite(list(after.values())))
+    declared = {v.name: float(v.start) for v in md.modelVariables
+                if v.causality == "output" and v.type == "Real" and v.initial == "exact"}
+    assert {n: after[n] for n in declared} == declared
 
 
 def test_non_real_variables_are_not_continuous(md):

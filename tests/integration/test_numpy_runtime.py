@@ -34,7 +34,8 @@ for k in range(5):
     s.doStep(k * 0.05, 0.05)
 values = s.getReal(out)
 s.terminate(); s.freeInstance()
-print(json.dumps({"before": before, "after": sorted(sys.modules), "fmus": sys.modules["fmus"].__file__,
+carried = [m for m in sys.modules if m.startswith("fmus_") and "." not in m]
+print(json.dumps({"before": before, "after": sorted(sys.modules), "fmus": [sys.modules[m].__file__ for m in carried],
                   "values": values}))
 """
 
@@ -53,5 +54,6 @@ def test_running_an_fmu_imports_neither_scipy_nor_matplotlib(name, tmp_path):
     assert _top(report["before"]) == []                      # fmpy alone brings none of them
     assert _top(report["after"]) == [], f"{name}: {_top(report['after'])}"
     assert "numpy" in report["after"]
-    assert "/resources/fmus/" in report["fmus"]              # the FMU's bundled code ran
+    assert len(report["fmus"]) == 1 and "/resources/fmus_" in report["fmus"][0]    # the FMU's own code ran
+    assert "fmus" not in report["after"]                     # not the project's package
     assert len(report["values"]) > 0 and all(map(math.isfinite, report["values"]))

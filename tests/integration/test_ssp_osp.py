@@ -56,7 +56,7 @@ def test_environment_and_propulsion_load_groups():
 def test_model_description_file_beside_the_fmu(tmp_path):
     fmu = shutil.copy(_built("hull"), tmp_path / "hull.fmu")
     out = write_osp_model_description(fmu)
-    assert out == tmp_path / "Hull_OspModelDescription.xml"
+    assert out == tmp_path / "hull_OspModelDescription.xml"
     root = ET.parse(out).getroot()
     assert root.tag == f"{{{NS_MD}}}OspModelDescription" and root.get("version") == "1.0"
     units = {u.get("name"): u.find("m:BaseUnit", M).attrib for u in root.iterfind("m:UnitDefinitions/m:Unit", M)}
@@ -107,7 +107,7 @@ def test_libcosim_runs_the_osp_system_structure_of_track_3dof(tmp_path):
     for name in ("hull", "environment", "propulsion", "controller"):
         _built(name)
     folder = export_ssp(load_wiring(REPO / "ssp" / "track_3dof.json"), tmp_path / "sys", osp=True)
-    assert (folder / "resources" / "Hull_OspModelDescription.xml").is_file()
+    assert (folder / "resources" / "hull_OspModelDescription.xml").is_file()
     root = _osp_vs_ssp(folder, tmp_path, ("hull.x", "hull.y", "hull.psi", "hull.X_act", "hull.N_env"), 1.0)
     assert len(root.findall(f".//{{{NS_SS}}}VariableGroupConnection")) == 4
 
@@ -119,3 +119,49 @@ def test_build_writes_the_model_description_beside_each_fmu():
         path = fmu.parent / f"{model.model_name}_OspModelDescription.xml"
         assert path.is_file(), path
         assert ET.parse(path).getroot().tag == f"{{{NS_MD}}}OspModelDescription"
+
+
+def _groups_by_sim(system):
+    return {inst: {name: (kind, len(vs)) for kind, name, vs in variable_groups(c.model)}
+            for inst, c in system.components.items()}
+
+
+@pytest.mark.parametrize("wiring", ["two_mass", "track_3dof", "track"])
+def test_every_written_osp_file_follows_the_osp_is_rules(tmp_path, wiring):
+    from orchestrator.formats.osp_check import check_model_description, check_system_structure
+    path = two_mass_wiring(tmp_path / "w") if wiring == "two_mass" else REPO / "ssp" / f"{wiring}.json"
+    system = load_wiring(path)
+    folder = export_ssp(system, tmp_path / "sys", osp=True)
+    for inst, comp in system.components.items():
+        beside = comp.path.parent / f"{comp.model.model_name}_OspModelDescription.xml"
+        exported = folder / "resources" / f"{comp.model.model_name}_OspModelDescription.xml"
+        assert comp.model.model_name == comp.path.stem          # libcosim's name = the validator's name
+        for f in (beside, exported):
+            assert check_model_description(ET.parse(f).getroot(), comp.model) == [], f
+    root = ET.parse(folder / "OspSystemStructure.xml").getroot()
+    assert check_system_structure(root, _groups_by_sim(system)) == []
+
+
+def test_the_rules_catch_what_was_wrong_before():
+    from orchestrator.formats.osp_check import check_model_description
+    model = read_model(_built("environment"))
+    root = ET.parse(_built("environment").parent / "environment_OspModelDescription.xml").getroot()
+    groups = root.find("m:VariableGroups", M)
+    kids = list(groups)
+    for k in kids:
+        groups.remove(k)
+    for k in reversed(kids):                                      # the old order: not the schema's
+        groups.append(k)
+    assert any("order" in p for p in check_model_description(root, model))
+    lone = ET.SubElement(groups, f"{{{NS_MD}}}Torque", name="t")   # N alone read as the K axis is not
+    ET.SubElement(lone, f"{{{NS_MD}}}Variable", ref="nope", unit="N m")   # caught by size, but by ref
+    assert any("'nope' is not a variable" in p for p in check_model_description(root, model))
+
+
+def test_partial_axis_groups_are_generic():
+    env = _groups("environment")
+    assert env["force_wind"] == ("Force", ("X_wind", "Y_wind"))             # x, y: positional reading holds
+    assert env["torque_wind"] == ("Generic", ("N_wind",))                    # N alone would read as K
+    ctrl = _groups("controller")
+    assert ctrl["angular_displacement"] == ("Generic", ("psi",))
+    assert ctrl["linear_displacement"] == ("LinearDisplacement", ("x", "y"))

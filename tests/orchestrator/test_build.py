@@ -35,7 +35,10 @@ def test_units_written(fixture_fmus):
 def test_feedthrough_dependencies(fixture_fmus):
     a, b = read_model(fixture_fmus["mass_a"]), read_model(fixture_fmus["mass_b"])
     assert a.dependencies == {"x1": frozenset(), "v1": frozenset()}     # direct_feedthrough = False
-    assert all(d is None for d in b.dependencies.values())                # attribute absent: all inputs
+    # measured: F_c = kc (x2 - x1) follows the input x1 at the same instant, the states do not;
+    # Integer/Boolean outputs are conservatively listed as depending on every input
+    assert b.dependencies == {"F_c": frozenset({"x1"}), "x2": frozenset(), "v2": frozenset(),
+                              "n_calls": frozenset({"x1"}), "stretched": frozenset({"x1"})}
 
 
 def test_source_hash_and_staleness(tmp_path, fixture_fmus):
@@ -54,15 +57,28 @@ def test_source_hash_and_staleness(tmp_path, fixture_fmus):
     assert read_model(fmu).guid != guid                                   # fresh GUID per build
 
 
-def test_bundle_excludes_caches(tmp_path):
+def test_bundle_carries_the_closure_and_its_package_data(tmp_path):
+    from orchestrator.fmubuild.bundle import bundle_files
     pkg = tmp_path / "fmus"
-    (pkg / "hull" / "hydrodb" / "cache").mkdir(parents=True)
-    (pkg / "hull" / "data").mkdir()
-    (pkg / "__pycache__").mkdir()
-    for f in ["__init__.py", "hull/data/db.npz", "hull/hydrodb/cache/big.nc", "__pycache__/x.pyc", "a.pyc"]:
-        (pkg / f).write_text("x")
-    names = [p.relative_to(pkg).as_posix() for p in build.bundled_files(pkg)]
-    assert names == ["__init__.py", "hull/data/db.npz"]
+    for d in ("hull/data", "hull/hydrodb", "propulsion", "__pycache__"):
+        (pkg / d).mkdir(parents=True, exist_ok=True)
+    files = {"__init__.py": "", "hull/__init__.py": "", "hull/model.py": "from fmus.hull.hydrodb import db\n",
+             "hull/hydrodb/__init__.py": "", "hull/hydrodb/db.py": "", "hull/data/db.npz": "x",
+             "propulsion/__init__.py": "", "propulsion/tool.py": "", "__pycache__/x.pyc": "", "a.pyc": ""}
+    for f, text in files.items():
+        (pkg / f).write_text(text)
+    script = tmp_path / "hull_fmu.py"
+    script.write_text("def f():\n    from fmus.hull.model import Hull\n")
+    names = [p.relative_to(pkg).as_posix() for p in bundle_files(script, pkg)]
+    assert names == ["__init__.py", "hull/__init__.py", "hull/data/db.npz", "hull/hydrodb/__init__.py",
+                     "hull/hydrodb/db.py", "hull/model.py"]
+
+
+def test_staged_imports_are_renamed(tmp_path):
+    from orchestrator.fmubuild.bundle import rename_imports
+    src = "from fmus.common.x import a\n    from fmus import y\nfrom fmusic import z\nimport fmus_other\n"
+    assert rename_imports(src, "fmus", "fmus_abc") == (
+        "from fmus_abc.common.x import a\n    from fmus_abc import y\nfrom fmusic import z\nimport fmus_other\n")
 
 
 def test_unknown_fmu_name():

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator.fmubuild.build import FMUS_DIR, available, bundled_files, ensure_built
+from orchestrator.fmubuild.build import FMUS_DIR, available, ensure_built
 from orchestrator.fmubuild.imports import foreign_imports, import_closure, package_modules
 
 REPO = Path(__file__).resolve().parents[2]
@@ -87,18 +87,19 @@ def built():
     return {name: ensure_built(name) for name in available()}
 
 
-def test_the_four_archives_bundle_the_same_runtime_package(built):
-    expected = {"resources/" + p.relative_to(FMUS_DIR.parent).as_posix() for p in bundled_files()}
-    contents = {}
+def test_each_archive_carries_exactly_what_its_slave_imports(built):
+    from orchestrator.fmubuild.bundle import bundle_files, bundle_hash
     for name, fmu in built.items():
+        script = FMUS_DIR / name / f"{name}_fmu.py"
+        pkg = f"fmus_{bundle_hash(script, FMUS_DIR)}"
+        expected = {f"resources/{pkg}/" + p.relative_to(FMUS_DIR).as_posix() for p in bundle_files(script, FMUS_DIR)}
         with zipfile.ZipFile(fmu) as z:
-            members = {m for m in z.namelist() if m.startswith("resources/fmus/")}
-            contents[name] = {m: z.read(m) for m in members}
-        assert set(contents[name]) == expected, name
+            members = {m for m in z.namelist() if m.startswith("resources/fmus")}
+        assert members == expected, name
         assert not any(s in m for m in members for s in ("bench", "gz.py", "calibration", "retardation",
                                                            "generate.py", "convergence"))
-    first = next(iter(contents.values()))
-    assert all(c == first for c in contents.values())                  # byte-identical
+    with zipfile.ZipFile(built["propulsion"]) as z:           # the propulsion never reads the database
+        assert not any(m.endswith(".npz") for m in z.namelist())
 
 
 CHILD = r"""

@@ -152,8 +152,8 @@ def test_osp_option_adds_the_osp_files(wiring, tmp_path):
     with zipfile.ZipFile(export_ssp(load_wiring(wiring), tmp_path / "osp.ssp", osp=True)) as z:
         names = set(z.namelist())
         structure = etree.fromstring(z.read("OspSystemStructure.xml"))
-    assert {"OspSystemStructure.xml", "resources/MassA_OspModelDescription.xml",
-            "resources/MassB_OspModelDescription.xml"} <= names
+    assert {"OspSystemStructure.xml", "resources/mass_a_OspModelDescription.xml",
+            "resources/mass_b_OspModelDescription.xml"} <= names
     ss = "{http://opensimulationplatform.com/MSMI/OSPSystemStructure}"
     sims = [(s.get("name"), s.get("source")) for s in structure.iter(f"{ss}Simulator")]
     assert sims == [("a", "resources/mass_a.fmu"), ("b", "resources/mass_b.fmu")]

@@ -13,6 +13,7 @@ def make(**values):
     for k, v in values.items():
         setattr(c, k, v)
     c.setup_experiment(0.0)
+    c.enter_initialization_mode()
     return c
 
 
@@ -65,9 +66,9 @@ def test_turning_circle_mode():
 ])
 def test_bad_parameter_rejected_and_named(name, value):
     c = make(**{name: value})
-    with pytest.raises(ParameterError) as exc:
-        c.exit_initialization_mode()
-    assert exc.value.field == name
+    c.exit_initialization_mode()                      # refused: logged, fmi2Error, no exception
+    assert isinstance(c.last_failure, ParameterError) and c.last_failure.field == name
+    assert c.error_count == 1
 
 
 def test_non_finite_input_discards_step():

@@ -24,6 +24,7 @@ def make(**params):
 
 def start(s, t0=0.0):
     s.setup_experiment(t0)
+    s.enter_initialization_mode()
     s.exit_initialization_mode()
     return s
 
@@ -83,10 +84,10 @@ def test_diffraction_string_parameter_accepted():
 def test_bad_parameters_rejected_with_the_parameter_named(field, value):
     s = make(**{field: value})
     s.setup_experiment(0.0)
-    with pytest.raises(ParameterError) as err:
-        s.exit_initialization_mode()
-    assert err.value.field == field
-    assert field in str(err.value)
+    s.enter_initialization_mode()
+    s.exit_initialization_mode()                      # refused: logged, fmi2Error, no exception
+    assert isinstance(s.last_failure, ParameterError) and s.last_failure.field == field
+    assert field in str(s.last_failure) and s.error_count == 1
 
 
 def test_non_finite_input_fails_the_step():
@@ -103,8 +104,9 @@ def test_missing_database_fails_initialization(monkeypatch):
     monkeypatch.setattr(mod, "_load_database", missing)
     s = make()
     s.setup_experiment(0.0)
-    with pytest.raises(ImportError):
-        s.exit_initialization_mode()
+    s.enter_initialization_mode()
+    s.exit_initialization_mode()
+    assert isinstance(s.last_failure, ImportError) and s.error_count == 1
     # a calm sea does not need the database
     s = start(make(Hs=0.0))
     assert all(getattr(s, f"{d}_wave") == 0.0 for d in "XYZKMN") and s.zeta == 0.0

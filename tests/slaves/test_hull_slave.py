@@ -20,6 +20,7 @@ def make(**values):
     for k, v in values.items():
         setattr(s, k, v)
     s.setup_experiment(0.0)
+    s.enter_initialization_mode()
     return s
 
 
@@ -62,8 +63,9 @@ def test_3dof_mode_keeps_heave_roll_pitch_zero():
                                          ("radiation", "maybe"), ("phi_init", 2.0)])
 def test_bad_parameters_refused_at_initialization(field, value):
     s = make(**{field: value})
-    with pytest.raises(ParameterError, match=field):
-        s.exit_initialization_mode()
+    s.exit_initialization_mode()                      # refused: logged, fmi2Error, no exception
+    assert isinstance(s.last_failure, ParameterError) and s.last_failure.field == field
+    assert s.error_count == 1
     assert f"initialization: {field} = " in logged(s)
 
 

@@ -16,6 +16,7 @@ def make(**attrs):
     for k, v in attrs.items():
         setattr(s, k, v)
     s.setup_experiment(0.0)
+    s.enter_initialization_mode()
     return s
 
 
@@ -55,8 +56,9 @@ def test_parameters_reach_the_model():
                                         ("A_rud", 0.0), ("mode", "autopilot")])
 def test_bad_parameter_refused_at_initialization(name, value):
     s = make(**{name: value})
-    with pytest.raises(ParameterError, match=name):
-        s.exit_initialization_mode()
+    s.exit_initialization_mode()                      # refused: logged, fmi2Error, no exception
+    assert isinstance(s.last_failure, ParameterError) and s.last_failure.field == name
+    assert s.error_count == 1
 
 
 @pytest.mark.parametrize("name", ["F_th_cmd", "F_sway_cmd", "f_L_cmd", "delta_cmd", "u", "v", "r"])
