@@ -1,4 +1,4 @@
-"""``python -m orchestrator run WIRING [options]`` (design.md section 8)."""
+"""``python -m orchestrator run WIRING [options]`` (README.md "Command line")."""
 from __future__ import annotations
 
 import sys
@@ -7,7 +7,7 @@ from orchestrator.core.errors import BadInput
 
 
 def add_arguments(p) -> None:
-    p.add_argument("wiring", help="wiring file (JSON)")
+    p.add_argument("wiring", help="wiring file: JSON (.json), SSP 1.0 archive (.ssp), .ssd file or an unpacked SSP folder")
     p.add_argument("--out", help="output folder (default results/<name>/)")
     p.add_argument("--stop-time", type=float, help="stop time [s]")
     p.add_argument("--step", type=float, help="communication step [s]")
@@ -30,11 +30,14 @@ def parse_sets(items) -> dict:
 
 
 def main(args) -> int:
-    from orchestrator.session.runner import run
+    from orchestrator.session.runner import format_warning, run
     from orchestrator.studies.plots import plot_results
     result = run(args.wiring, out_dir=args.out, stop_time=args.stop_time, step=args.step,
                  overrides=parse_sets(args.set), algorithm=args.algorithm, quiet=args.quiet,
                  plots=None if args.no_plots else plot_results, decimate=args.decimate)
+    for w in result.warnings:  # FMU messages at warning level or worse, also with --quiet,
+        if w["message"] not in result.message:  # but not the cause the error line names
+            print(" ".join(format_warning(w).split()), file=sys.stderr)
     if result.status != "ok":
         print(f"error: {' '.join(result.message.split())}", file=sys.stderr)
         return result.exit_code

@@ -6,7 +6,9 @@ are read straight into the master's signal buffer (a contiguous slice of a numpy
 inputs are gathered from it with ``numpy.take`` and the connection's factor/offset applied
 vectorized. The raw FMI functions are called through ctypes with the status checked here.
 Messages the FMU logs are captured in :attr:`Instance.messages` (last 200), through a callback
-struct of the instance's own (so two systems in one process never mix their messages).
+struct of the instance's own (so two systems in one process never mix their messages). Messages at
+warning level or worse are also counted per distinct text in :attr:`Instance.warnings`, with the
+time of the shared :class:`Clock` (the communication point of the call during which they were logged).
 """
 from __future__ import annotations
 
@@ -36,12 +38,53 @@ _SMALL = 8
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
+_MAX_DISTINCT = 100  #: distinct warning texts kept per instance (more are only counted)
+
+
+class Clock:
+    """The master's current communication point [s], read when an FMU logs."""
+
+    __slots__ = ("t",)
+
+    def __init__(self, t: float = 0.0):
+        self.t = t
+
+
+class WarningLog:
+    """FMU messages at warning level or worse, once per distinct (status, text), with a count."""
+
+    def __init__(self, instance: str, clock: Clock):
+        self.instance, self.clock = instance, clock
+        self.entries: Dict[Tuple[str, str], dict] = {}
+        self.dropped = 0  # messages whose text was beyond the first _MAX_DISTINCT
+
+    def add(self, status: str, text: str) -> None:
+        key = (status, _clean(text))
+        entry = self.entries.get(key)
+        if entry is not None:
+            entry["count"] += 1
+        elif len(self.entries) < _MAX_DISTINCT:
+            self.entries[key] = {"instance": self.instance, "status": status, "time": self.clock.t,
+                                 "message": key[1], "count": 1}
+        else:
+            self.dropped += 1
+
+    def as_list(self) -> List[dict]:
+        out = [dict(e) for e in self.entries.values()]
+        if self.dropped:
+            out.append({"instance": self.instance, "status": "WARNING", "time": None, "count": self.dropped,
+                        "message": f"{self.dropped} further messages whose texts were beyond the first "
+                                   f"{_MAX_DISTINCT} distinct ones (not kept)"})
+        return out
+
+
 #: Callback structs of instances left allocated after fmi2Fatal: kept alive, since the FMU holds them.
 _KEEP_ALIVE: List[object] = []
 
 
-def _callbacks(sink: Deque[Tuple[str, str]]):
-    """FMI callbacks whose logger appends (status, message) to ``sink`` (one struct per instance).
+def _callbacks(sink: Deque[Tuple[str, str]], warnings: Optional[WarningLog] = None):
+    """FMI callbacks whose logger appends (status, message) to ``sink`` (one struct per instance)
+    and passes messages at warning level or worse to ``warnings``.
 
     fmpy's native logger proxy (which would format printf-style arguments) is NOT used: it keeps
     ONE target per process, which ``fmpy.simulate_fmu(logger=...)`` replaces by a callback that is
@@ -54,7 +97,10 @@ def _callbacks(sink: Deque[Tuple[str, str]]):
 
     def log(env, instance_name, status, category, message) -> None:
         text = message.decode("utf-8", errors="replace") if message else ""
-        sink.append((STATUS[status] if 0 <= status < len(STATUS) else str(status), text))
+        name = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+        sink.append((name, text))
+        if warnings is not None and 1 <= status <= 4:
+            warnings.add(name, text)
 
     cb = fmi2CallbackFunctions()
     cb.logger = fmi2CallbackLoggerTYPE(log)
@@ -91,11 +137,12 @@ class Transfer:
 class Instance:
     """An FMU instance: lifecycle calls with captured log messages, and batched transfers."""
 
-    def __init__(self, name: str, model: ModelInfo, unzip_dir: str):
+    def __init__(self, name: str, model: ModelInfo, unzip_dir: str, clock: Optional[Clock] = None):
         from fmpy.fmi2 import FMU2Slave
         self.name = name
         self.model = model
         self.messages: Deque[Tuple[str, str]] = collections.deque(maxlen=200)
+        self.warnings = WarningLog(name, clock or Clock())
         self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=unzip_dir,
                              modelIdentifier=model.model_identifier, instanceName=name)
         self.instantiated = False
@@ -106,7 +153,7 @@ class Instance:
 
     # ---- lifecycle ---------------------------------------------------------------------------
     def instantiate(self) -> None:
-        self._callbacks = _callbacks(self.messages)  # referenced for the instance's lifetime
+        self._callbacks = _callbacks(self.messages, self.warnings)  # referenced for the instance's lifetime
         self.fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
         self.instantiated = True
         for tr in self.gets + self.sets:

@@ -24,7 +24,7 @@ import numpy as np
 
 from orchestrator.core.errors import BadInput, SimulationFailed
 from orchestrator.core.graph import Plan, plan as make_plan
-from orchestrator.core.instance import Instance
+from orchestrator.core.instance import Clock, Instance
 from orchestrator.core.system import System
 
 _PARAM_ERROR = " is out of range: "  # fmus.common.params.ParameterError message
@@ -43,6 +43,7 @@ class Master:
         self.buf = np.zeros(0)
         self.record_idx = np.zeros(0, dtype=np.intp)
         self.close_problems: List[str] = []
+        self.clock = Clock(self.exp.start)  # read by the FMU loggers (time of a warning)
 
     # ---- set-up ------------------------------------------------------------------------------
     def __enter__(self) -> "Master":
@@ -53,7 +54,7 @@ class Master:
                 if key not in self._dirs:
                     self._dirs[key] = extract(key, tempfile.mkdtemp(prefix=f"orch_{comp.path.stem}_"))
                 try:
-                    self.instances[name] = Instance(name, comp.model, self._dirs[key])
+                    self.instances[name] = Instance(name, comp.model, self._dirs[key], self.clock)
                 except Exception as exc:  # noqa: BLE001 - fmpy: missing binary for this platform, ...
                     raise BadInput(f"{comp.path}: cannot load FMU for instance {name}: {exc}") from None
             self._layout()
@@ -158,6 +159,7 @@ class Master:
         """Advance every instance from t0 + k*h to t0 + (k+1)*h; returns the new time."""
         h = self.exp.step
         t = self.exp.start + k * h
+        self.clock.t = t
         buf = self.buf
         if self.jacobi:
             for inst, do, comp in self._seq:
@@ -187,6 +189,11 @@ class Master:
         if not math.isfinite(buf.dot(self._zeros)):  # 0*inf and 0*nan are nan; no overflow
             self.check_finite(t_new)
         return t_new
+
+    def fmu_warnings(self) -> List[dict]:
+        """Messages the FMUs logged at warning level or worse: one entry per instance and distinct
+        text, ``{"instance", "status", "time" (first, s), "message", "count"}``, in instance order."""
+        return [w for inst in self.instances.values() for w in inst.warnings.as_list()]
 
     def _step_fail(self, inst: Instance, t: float, what: str, status: int) -> None:
         inst.note(status)

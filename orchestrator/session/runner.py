@@ -43,6 +43,17 @@ class RunResult:
     message: str = ""
     exit_code: int = 0
     figures: Tuple[Path, ...] = ()     # PNGs the plotter wrote
+    warnings: Tuple[Dict[str, Any], ...] = ()   # run.json "warnings" (see format_warning)
+
+
+def format_warning(w: Mapping[str, Any]) -> str:
+    """One line for stderr: ``warning: controller at t=0 (WARNING, 2000 times): text``."""
+    where = w.get("instance") or "master"
+    at = "" if w.get("time") is None else f" at t={w['time']:g}"
+    count = w.get("count", 1)
+    times = f", {count} times" if count != 1 else ""
+    first = " (first)" if count != 1 and at else ""
+    return f"warning: {where}{at}{first} ({w.get('status', 'WARNING')}{times}): {w['message']}"
 
 
 def apply_overrides(system: System, overrides: Optional[Mapping[str, Any]]) -> System:
@@ -88,6 +99,11 @@ def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, 
         write_run_json(out / "run.json", info)
         result = replace(result, figures=tuple(figures))
     return result
+
+
+def _plan_warnings(plan) -> List[Dict[str, Any]]:
+    return [{"instance": None, "status": "WARNING", "time": None, "message": w, "count": 1}
+            for w in plan.warnings]
 
 
 def _loop(master: Master, rec: CsvRecorder, bar: Progress, stop: "_StopFlag", decimate: int,
@@ -139,12 +155,13 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
                     rows=rec.rows_written, rtf=sim / wall if wall > 0 else None,
                     init_time_s=init, stepping_rtf=sim / (wall - init) if wall > init else None,
                     close_problems=master.close_problems,
+                    warnings=info["warnings"] + master.fmu_warnings(),
                     finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
         write_run_json(out / "run.json", info)
     if error is not None:
         raise error
-    return RunResult(status, out, out / "results.csv", out / "run.json", wall,
-                     info["rtf"] or 0.0, pos["k"], message, 0 if status == "ok" else 1)
+    return RunResult(status, out, out / "results.csv", out / "run.json", wall, info["rtf"] or 0.0,
+                     pos["k"], message, 0 if status == "ok" else 1, warnings=tuple(info["warnings"]))
 
 
 class _StopFlag:
@@ -182,7 +199,7 @@ def _run_info(system: System, out: Path, decimate: int, overrides) -> Dict[str, 
         "wiring": {"path": str(system.path) if system.path else None, "sha256": system.sha256},
         "algorithm": exp.algorithm, "start": exp.start, "stop": exp.stop, "step": exp.step,
         "n_steps": exp.n_steps, "decimate": decimate, "order": list(plan.order),
-        "warnings": list(plan.warnings),
+        "warnings": _plan_warnings(plan),
         "fmus": {n: {"fmu": c.fmu, "path": str(c.path), "guid": c.model.guid}
                  for n, c in system.components.items()},
         "parameters": {n: c.parameters for n, c in system.components.items()},
