@@ -6,21 +6,22 @@ of every random parameter being the same at every grid point (common random numb
 compare pairwise). Case ids ``case_000``, ``case_001``, ... follow that order, so the same file
 always gives the same ids with the same values (this is what resume relies on).
 
-Keys: ``instance.variable`` as in ``--set``; or ``parameter_set.variable``, which reaches every
-component bound to that set (unless the component sets the variable itself, which wins as in the
-wiring file) — e.g. ``sea_state.wave_seed`` changes the seed of hull and environment together.
+Keys: ``instance.variable`` or ``parameter_set.variable`` as in ``--set``
+(:mod:`orchestrator.session.overrides`): a set key reaches every component bound to that set (unless
+the component sets the variable itself, which wins as in the wiring file) — e.g.
+``sea_state.wave_seed`` changes the seed of hull and environment together; an instance key of a
+variable such a shared set gives is refused.
 """
 from __future__ import annotations
 
 import itertools
-import json
 from dataclasses import dataclass
 from typing import Any, Dict, List, Sequence, Tuple
 
 import numpy as np
 
 from orchestrator.core.errors import BadInput
-from orchestrator.session.runner import apply_overrides
+from orchestrator.session.overrides import apply_overrides, raw_doc, target_keys
 from orchestrator.core.system import System
 from orchestrator.campaign.spec import Campaign, Sweep
 
@@ -66,36 +67,6 @@ def case_values(campaign: Campaign) -> List[Dict[str, Any]]:
     return out
 
 
-def _raw_doc(system: System) -> Dict[str, Any]:
-    if system.path is None:
-        return {}
-    return json.loads(system.path.read_text(encoding="utf-8"))
-
-
-def _own(raw: Dict[str, Any], inst: str, var: str) -> bool:
-    own = raw.get("components", {}).get(inst, {}).get("parameters", {})
-    base = var[:-4] if var.endswith("_deg") else var
-    return base in own or f"{base}_deg" in own
-
-
-def target_keys(system: System, key: str, where: str, raw: Dict[str, Any]) -> List[str]:
-    """Override keys ``inst.var`` that a campaign key stands for (see the module docstring)."""
-    prefix, _, var = key.partition(".")
-    if prefix in system.components:
-        if prefix in system.parameter_sets:
-            raise BadInput(f"{where}: {prefix!r} is both an instance and a parameter set")
-        return [key]
-    if prefix not in system.parameter_sets:
-        raise BadInput(f"{where}: {prefix!r} is neither an instance ({', '.join(system.components)}) "
-                       f"nor a parameter set ({', '.join(system.parameter_sets) or 'none'}) of {system.path}")
-    bound = [n for n, c in system.components.items() if prefix in c.parameter_sets]
-    targets = [n for n in bound if not _own(raw, n, var)]
-    if not targets:
-        raise BadInput(f"{where}: parameter set {prefix!r} reaches no component that does not "
-                       f"set {var} itself (bound: {', '.join(bound) or 'none'})")
-    return [f"{n}.{var}" for n in targets]
-
-
 def _no_overlap(keys: Dict[str, Sequence[str]], where: str) -> None:
     """Two campaign entries must not set the same variable (one would silently win)."""
     seen: Dict[str, str] = {}
@@ -125,7 +96,7 @@ def _check(system: System, overrides: Dict[str, Any], keys: Dict[str, Sequence[s
 def expand(campaign: Campaign, system: System) -> List[Case]:
     """All cases of ``campaign`` with their overrides, each checked against ``system``."""
     where = campaign.where
-    raw = _raw_doc(system)
+    raw = raw_doc(system)
     fixed_keys = {k: target_keys(system, k, f"{where}: set.{k}", raw) for k in campaign.fixed}
     sweep_keys = {s.key: target_keys(system, s.key, f"{where}: parameters.{s.key}", raw)
                   for s in campaign.sweeps}

@@ -1,7 +1,8 @@
 """``run()``: the Python API behind ``python -m orchestrator run`` (used by campaigns and reports).
 
 ``run(system_or_path, ...)`` loads and validates the wiring file (building missing or stale FMUs),
-applies command-line style changes (stop time, step, algorithm, ``inst.var`` overrides), runs the
+applies command-line style changes (stop time, step, algorithm, ``inst.var`` / ``set.var``
+overrides: :mod:`orchestrator.session.overrides`), runs the
 :class:`~orchestrator.core.master.Master` and writes ``results.csv`` and ``run.json`` into ``out_dir``
 (default ``results/<name>/`` under the current directory). Bad input raises
 :class:`~orchestrator.core.errors.BadInput`; a failed or interrupted run returns a :class:`RunResult`
@@ -24,7 +25,7 @@ from orchestrator.core.recorder import CsvRecorder, write_run_json
 from orchestrator.core.system import Experiment, System
 from orchestrator.formats.wiring import check_experiment
 from orchestrator.session.loading import load_wiring
-from orchestrator.formats.wiring_checks import typed_value
+from orchestrator.session.overrides import apply_overrides
 
 
 #: ``results folder -> figures written`` (e.g. orchestrator.studies.plots.plot_results)
@@ -54,18 +55,6 @@ def format_warning(w: Mapping[str, Any]) -> str:
     times = f", {count} times" if count != 1 else ""
     first = " (first)" if count != 1 and at else ""
     return f"warning: {where}{at}{first} ({w.get('status', 'WARNING')}{times}): {w['message']}"
-
-
-def apply_overrides(system: System, overrides: Optional[Mapping[str, Any]]) -> System:
-    """``{"inst.var": value}`` (values typed or strings as from ``--set``) applied to parameters."""
-    for key, value in (overrides or {}).items():
-        inst, _, var = key.partition(".")
-        where = f"--set {key}"
-        if inst not in system.components or not var:
-            raise BadInput(f"{where}: unknown instance {inst!r} (known: {', '.join(system.components)})")
-        name, typed = typed_value(system.components[inst].model, var, value, f"{where}")
-        system = system.with_parameters(inst, {name: typed})
-    return system
 
 
 def _prepare(system_or_path, stop_time, step, algorithm, overrides) -> System:

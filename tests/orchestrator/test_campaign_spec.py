@@ -74,8 +74,8 @@ def test_parameter_set_key_reaches_every_bound_component_unless_it_sets_the_valu
     ({"parameters": {"a.nope": [1.0]}}, "parameters.a.nope = 1.0"),
     ({"parameters": {"a.k1": ["soft"]}}, "parameters.a.k1 = 'soft'"),
     ({"parameters": {"a.k1": [1.0]}, "set": {"b.kc": "x"}}, "set.b.kc"),
-    ({"parameters": {"a.k1": [1.0]}, "metrics": ["t_converge"]}, "metrics[0]"),
-    ({"parameters": {"a.k1": [1.0]}, "metrics": ["max(a.nope)"]}, "metrics[0]"),
+    ({"parameters": {"b.kc": [1.0]}, "metrics": ["t_converge"]}, "metrics[0]"),
+    ({"parameters": {"b.kc": [1.0]}, "metrics": ["max(a.nope)"]}, "metrics[0]"),
     ({"parameters": {"a.k1": [1.0]}, "experiment": {"stop": -1.0}}, "experiment.stop"),
     ({"parameters": {"shared.k1": [1.0], "c.k1": [2.0]}}, "parameters.c.k1: sets c.k1, which parameters.shared.k1"),
 ])
