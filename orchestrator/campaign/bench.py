@@ -59,10 +59,12 @@ def _serial(campaign: Path, out: Path) -> Tuple[float, float]:
     from orchestrator.campaign.sweep import prepare
     p = prepare(campaign, out)
     exp = p.campaign.experiment
-    run(p.system, out_dir=out / "warm", stop_time=exp.get("stop"), overrides=p.cases[0].overrides)
+    run(p.system, out_dir=out / "warm", stop_time=exp.get("stop"), overrides=p.cases[0].overrides,
+        overwrite=True)
     t0, c0 = time.perf_counter(), time.thread_time()
     for case in p.cases:
-        result = run(p.system, out_dir=out / case.case_id, stop_time=exp.get("stop"), overrides=case.overrides)
+        result = run(p.system, out_dir=out / case.case_id, stop_time=exp.get("stop"),
+                     overrides=case.overrides, overwrite=True)
         if result.status != "ok":
             raise RuntimeError(f"serial run {case.case_id} failed: {result.message}")
         compute_metrics(result.out_dir, p.metrics)

@@ -78,7 +78,8 @@ def _simulate(task: Task, system: System) -> Dict[str, Any]:
     from orchestrator.session.runner import run
     exp = task.experiment
     result = run(system, out_dir=task.out_dir, stop_time=exp.get("stop"), step=exp.get("step"),
-                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=None)
+                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=None,
+                 overwrite=True)  # the campaign decides what a case folder holds (resume)
     row: Dict[str, Any] = {"status": result.status, "error": " ".join(result.message.split()),
                            "sim_wall_time_s": result.wall_time}
     if result.status == "ok":

@@ -11,7 +11,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--out", default="results/report", help="output folder (default results/report)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     parser.add_argument("--reuse", action="store_true",
-                        help="do not rerun: rebuild the report from the runs already in --out")
+                        help="do not rerun: rebuild the report from full-length runs of the shipped wiring files "
+                             "already in --out/<scenario>/ or results/<scenario>/ (where `run` writes)")
 
 
 def main(args) -> int:

@@ -110,7 +110,7 @@ def crosscheck(system_path, out_dir, stop_time: Optional[float] = None,
     stop = system.experiment.stop if stop_time is None else float(stop_time)
     h = system.experiment.step
     lc_wall = run_libcosim_subprocess(ssp, out / "libcosim.csv", stop, variables)
-    result = run(system, out_dir=out / "ours", stop_time=stop, algorithm="jacobi")
+    result = run(system, out_dir=out / "ours", stop_time=stop, algorithm="jacobi", overwrite=True)
     if result.status != "ok":
         raise SimulationFailed(f"{ssp}: our master failed: {result.message}")
     check = compare(read_csv(result.csv), read_csv(out / "libcosim.csv"), variables, h)

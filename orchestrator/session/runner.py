@@ -70,16 +70,24 @@ def _prepare(system_or_path, stop_time, step, algorithm, overrides) -> System:
 
 def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, step=None,
         overrides=None, algorithm=None, quiet: bool = True, plots: Optional[Plotter] = None,
-        decimate: int = 1) -> RunResult:
+        decimate: int = 1, overwrite: bool = False) -> RunResult:
     """Run a system; see the module docstring. ``decimate``: record every N-th step; ``plots``:
     called with the results folder after a successful run (e.g.
-    :func:`orchestrator.studies.plots.plot_results`), returns the figures it wrote."""
+    :func:`orchestrator.studies.plots.plot_results`), returns the figures it wrote;
+    ``overwrite``: write into the folder even if it holds results of another wiring file
+    (otherwise the next free ``<folder>-2``, ``-3``, ... is used, see :func:`output_folder`)."""
     system = _prepare(system_or_path, stop_time, step, algorithm, overrides)
     if isinstance(decimate, bool) or not isinstance(decimate, int) or decimate < 1:
         raise BadInput(f"--decimate = {decimate!r} must be an integer >= 1")
-    out = Path(out_dir) if out_dir is not None else Path("results") / system.name
+    wanted = Path(out_dir) if out_dir is not None else Path("results") / system.name
+    out = wanted if overwrite else output_folder(wanted, system.sha256)
     out.mkdir(parents=True, exist_ok=True)
     info = _run_info(system, out, decimate, overrides)
+    if out != wanted:
+        info["warnings"].append({"instance": None, "status": "WARNING", "time": None, "count": 1,
+                                 "message": f"{wanted} holds results of another wiring file "
+                                 f"({_wiring_of(wanted).get('path')}); these results are in {out} "
+                                 "(--overwrite replaces them instead)"})
     write_run_json(out / "run.json", info)
     result = _execute(system, out, info, decimate, quiet)
     if plots is not None and result.status == "ok":
@@ -88,6 +96,29 @@ def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, 
         write_run_json(out / "run.json", info)
         result = replace(result, figures=tuple(figures))
     return result
+
+
+def _wiring_of(folder: Path) -> Optional[Dict[str, Any]]:
+    """``run.json["wiring"]`` of a results folder, or None (no run.json or unreadable)."""
+    import json
+    try:
+        wiring = json.loads((folder / "run.json").read_text(encoding="utf-8")).get("wiring")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return wiring if isinstance(wiring, dict) else None
+
+
+def output_folder(wanted: Path, sha256: str) -> Path:
+    """``wanted``, unless its run.json names a wiring file with another hash: then the first of
+    ``wanted-2``, ``wanted-3``, ... that is empty or holds results of this wiring file."""
+    k = 1
+    folder = wanted
+    while True:
+        wiring = _wiring_of(folder)
+        if wiring is None or wiring.get("sha256") == sha256:
+            return folder
+        k += 1
+        folder = wanted.with_name(f"{wanted.name}-{k}")
 
 
 def _plan_warnings(plan) -> List[Dict[str, Any]]:

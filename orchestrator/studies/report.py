@@ -8,6 +8,7 @@ section 4), each row saying whether it agrees under a stated criterion and, if n
 from __future__ import annotations
 
 import datetime as _dt
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Dict, List, Optional
@@ -131,7 +132,8 @@ def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
     from orchestrator.session.runner import run
     metrics: Dict[str, Dict] = {"hull": hull_statics(out)}
     for name in SCENARIOS:
-        res = run(REPO / "ssp" / f"{name}.json", out_dir=out / name, quiet=quiet, plots=plot_results)
+        res = run(REPO / "ssp" / f"{name}.json", out_dir=out / name, quiet=quiet, plots=plot_results,
+                  overwrite=True)  # the report owns its scenario folders
         if res.status != "ok":
             metrics[name] = {"status": res.status, "message": res.message}
             continue
@@ -139,20 +141,38 @@ def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
     return metrics
 
 
-def existing_metrics(out: Path) -> Dict[str, Dict]:
-    """Metrics of runs already in ``out/<scenario>/`` (``report --reuse``)."""
-    from orchestrator.core.results import read_run
+def _scenario_run(folder: Path, name: str) -> Optional[Dict]:
+    """run.json of a finished full-length run of ``ssp/<name>.json`` in ``folder``, or None."""
+    import hashlib
+    import json
+    wiring = REPO / "ssp" / f"{name}.json"
+    try:
+        run = json.loads((folder / "run.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    stop = json.loads(wiring.read_text(encoding="utf-8"))["experiment"]["stop"]
+    same = run.get("wiring", {}).get("sha256") == hashlib.sha256(wiring.read_bytes()).hexdigest()
+    return run if same and not run.get("overrides") and run.get("stop") == stop else None
+
+
+def existing_metrics(out: Path, runs_dir: Path = Path("results")) -> Dict[str, Dict]:
+    """Metrics of runs already there (``report --reuse``): per scenario ``out/<scenario>/``, else
+    ``runs_dir/<scenario>/`` where ``python -m orchestrator run ssp/<scenario>.json`` writes; a run
+    counts if it is of the shipped wiring file (same hash), full length and without overrides."""
     metrics: Dict[str, Dict] = {"hull": hull_statics(out)}
     for name in SCENARIOS:
-        if not (out / name / "run.json").exists():
-            metrics[name] = {"status": "missing", "message": f"no run in {out / name}"}
+        folders = [out / name, runs_dir / name]
+        found = [(f, r) for f, r in ((f, _scenario_run(f, name)) for f in folders) if r is not None]
+        if not found:
+            metrics[name] = {"status": "missing", "message": f"no full-length run of ssp/{name}.json in "
+                             f"{' or '.join(str(f) for f in folders)}"}
             continue
-        run = read_run(out / name)
+        folder, run = sorted(found, key=lambda fr: fr[1].get("status") != "ok")[0]
         if run.get("status") != "ok":
             metrics[name] = {"status": run.get("status"), "message": run.get("message", "")}
             continue
-        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=run["wall_time_s"],
-                             rtf=run["rtf"])
+        metrics[name] = dict(scenario_metrics(folder), status="ok", wall_time=run["wall_time_s"],
+                             rtf=run["rtf"], folder=str(folder))
     return metrics
 
 
@@ -180,9 +200,10 @@ def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
         if m.get("status") != "ok":
             parts.append(f"Run {m.get('status')}: {m.get('message', '')}\n")
             continue
-        parts.append(f"Wall time {m['wall_time']:.1f} s, real-time factor {m['rtf']:.1f}.\n")
-        for png in sorted((out / name).glob("*.png")):
-            parts.append(f"![{png.stem}]({name}/{png.name})\n")
+        folder = Path(m.get("folder", out / name))
+        for png in sorted(folder.glob("*.png")):
+            rel = Path(os.path.relpath(png, out)).as_posix()
+            parts.append(f"![{png.stem}]({rel})\n")
     path = out / "report.md"
     path.write_text("\n".join(parts))
     return path

@@ -29,3 +29,32 @@ def test_existing_metrics_reports_missing_runs(tmp_path):
     m = existing_metrics(tmp_path)
     assert m["track"]["status"] == "missing" and m["hull"]["status"] == "ok"
     assert abs(m["hull"]["range_of_stability"] - 84.3) < 0.05   # KG is calibrated to 84.3 deg
+
+
+def _fake_run(folder, name, **changes):
+    """A run.json as ``run ssp/<name>.json`` writes it (only what --reuse looks at)."""
+    import hashlib
+    import json
+    from orchestrator.studies.report import REPO
+    wiring = REPO / "ssp" / f"{name}.json"
+    info = {"status": "ok", "wiring": {"path": str(wiring), "sha256": hashlib.sha256(wiring.read_bytes()).hexdigest()},
+            "stop": json.loads(wiring.read_text())["experiment"]["stop"], "overrides": {},
+            "wall_time_s": 1.0, "rtf": 100.0}
+    info.update(changes)
+    folder.mkdir(parents=True)
+    (folder / "run.json").write_text(json.dumps(info))
+
+
+def test_reuse_finds_the_runs_that_run_writes(tmp_path, monkeypatch):
+    import orchestrator.studies.report as report
+    monkeypatch.setattr(report, "scenario_metrics", lambda folder: {"from": str(folder)})
+    runs = tmp_path / "results"
+    _fake_run(runs / "track", "track")
+    _fake_run(runs / "track_3dof", "track_3dof", stop=10.0)                  # a shortened run
+    _fake_run(runs / "turning_circle", "turning_circle", wiring={"sha256": "other"})
+    m = existing_metrics(tmp_path / "report", runs_dir=runs)
+    assert m["track"]["status"] == "ok" and m["track"]["from"] == str(runs / "track")
+    assert m["track_3dof"]["status"] == m["turning_circle"]["status"] == "missing"
+    assert "no full-length run of ssp/track_3dof.json" in m["track_3dof"]["message"]
+    _fake_run(tmp_path / "report" / "track", "track")                        # the report's own wins
+    assert existing_metrics(tmp_path / "report", runs_dir=runs)["track"]["from"] == str(tmp_path / "report" / "track")
