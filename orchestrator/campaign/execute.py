@@ -52,10 +52,33 @@ def _failed_row(task: Task, exc: BaseException) -> Dict[str, Any]:
             "error": f"{type(exc).__name__}: {text}", "wall_time_s": None}
 
 
-def _bar(total: int, done: int, enabled: bool):
+class LineProgress:
+    """Progress for a log that is not a terminal: one line per finished run on ``stream``."""
+
+    def __init__(self, total: int, done: int, stream):
+        self.total, self.n, self.stream, self.postfix = total, done, stream, ""
+
+    def update(self, k: int = 1, row: Optional[Dict[str, Any]] = None) -> None:
+        self.n += k
+        what = f"{row['case_id']} {row['status']}" if row else "run finished"
+        extra = f" ({self.postfix})" if self.postfix else ""
+        print(f"runs: {self.n}/{self.total}: {what}{extra}", file=self.stream, flush=True)
+
+    def set_postfix_str(self, text: str) -> None:
+        self.postfix = text
+
+    def close(self) -> None:
+        pass
+
+
+def _bar(total: int, done: int, enabled: bool, stream=None):
+    """A tqdm bar on a terminal, a line per finished run in a log (stderr not a terminal)."""
+    stream = sys.stderr if stream is None else stream
+    if enabled and not stream.isatty():
+        return LineProgress(total, done, stream)
     from tqdm import tqdm
     return tqdm(total=total, initial=done, unit="run", desc="runs", disable=not enabled,
-                file=sys.stderr, dynamic_ncols=True)
+                file=stream, dynamic_ncols=True)
 
 
 def _wait_for_workers(client: Any) -> None:
@@ -91,9 +114,12 @@ def run_tasks(client: Any, system: System, tasks: List[Task], on_row: Callable[[
                 row = _failed_row(task, exc)
             failed += row["status"] != "ok"
             on_row(row)
-            bar.update(1)
             if failed:
                 bar.set_postfix_str(f"{failed} failed")
+            if isinstance(bar, LineProgress):
+                bar.update(1, row)
+            else:
+                bar.update(1)
     except KeyboardInterrupt:
         client.cancel(list(futures), force=True)
         raise

@@ -14,9 +14,12 @@ def add_arguments(p) -> None:
 
 def main(args) -> int:
     from fmus.hull.params import KG_DEFAULT
-    from orchestrator.studies.gz import gz_exact, metacentric_height, range_of_stability, write_gz_plot
+    from orchestrator.studies.gz import gz_curve, gz_exact, metacentric_height, range_of_stability, write_gz_plot
     kg = KG_DEFAULT if args.kg is None else args.kg
     path = write_gz_plot(args.out, kg)
     rng = math.degrees(range_of_stability(lambda a: gz_exact(a, kg)))
-    print(f"KG = {kg:.4f} m, GM_T = {metacentric_height(kg):.3f} m, range = {rng:.2f} deg -> {path}")
+    deg, exact, _ = gz_curve(kg)
+    i = int(exact.argmax())
+    print(f"KG = {kg:.4f} m, GM_T = {metacentric_height(kg):.3f} m, range = {rng:.2f} deg, "
+          f"GZ_max = {exact[i]:.3f} m at {deg[i]:.0f} deg -> {path}")
     return 0

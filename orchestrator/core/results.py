@@ -1,4 +1,5 @@
-"""Read a run's results: ``read_csv(path)`` -> {column: numpy array}, ``read_run(dir)`` -> run.json."""
+"""Read a run's results: ``read_csv(path)`` -> {column: numpy array}, ``read_run(path)`` -> run.json
+(``path``: the results folder or the file itself)."""
 from __future__ import annotations
 
 import json
@@ -9,8 +10,11 @@ import numpy as np
 
 
 def read_csv(path) -> Dict[str, np.ndarray]:
-    """Columns of a results.csv by their full names (``time``, ``hull.x``, ...)."""
+    """Columns of a results.csv by their full names (``time``, ``hull.x``, ...); ``path`` is the
+    CSV file or a results folder holding ``results.csv``."""
     path = Path(path)
+    if path.is_dir():
+        path = path / "results.csv"
     with open(path) as f:
         names = f.readline().strip().split(",")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
@@ -19,6 +23,7 @@ def read_csv(path) -> Dict[str, np.ndarray]:
     return {n: data[:, i] for i, n in enumerate(names)}
 
 
-def read_run(out_dir) -> dict:
-    """The run.json of a results folder."""
-    return json.loads((Path(out_dir) / "run.json").read_text())
+def read_run(path) -> dict:
+    """The run.json of a results folder (``path`` the folder or the run.json file itself)."""
+    path = Path(path)
+    return json.loads((path / "run.json" if path.is_dir() else path).read_text())

@@ -117,6 +117,7 @@ def run_libcosim(path, stop_time: float, step: Optional[float] = None,
 
 
 def write_csv(path, columns: Sequence[str], rows: Sequence[Sequence[float]]) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["time", *columns])
@@ -147,6 +148,8 @@ def run_engine_to_csv(run_engine, args) -> int:
         print(f"error: {' '.join(str(exc).split())}", file=sys.stderr)
         return exc.exit_code
     write_csv(args.out, cols, rows)
+    t_end = rows[-1][0] if len(rows) else float("nan")
+    print(f"{len(rows)} rows to t={t_end:g} s, {len(cols)} variables -> {args.out}")
     return 0
 
 

@@ -122,6 +122,7 @@ def plot_tracking(d, info, out_dir: Path) -> List[Path]:
     ax.plot(t, d["controller.u_d"], "k--", label="u_d")
     ax.plot(t, d["hull.u"], "tab:blue", label="u ship")
     ax.set_ylabel("surge velocity [m/s]"); ax.set_xlabel("time [s]"); ax.grid(alpha=0.3); ax.legend()
+    ax.set_title(f"{info['name']}: desired and actual surge velocity", fontsize=9)
     out.append(_save(plt, fig, out_dir / "surge_velocity.png"))
     plt, fig, axes = _fig(3, 2.4)
     sat = d.get("propulsion.sat_torque", np.zeros_like(t))
@@ -142,6 +143,7 @@ def plot_tracking(d, info, out_dir: Path) -> List[Path]:
         ax.axhspan(-band, band, color="tab:green", alpha=0.12, label=f"boundary layer +-{band:g}")
         ax.set_ylabel(label); ax.grid(alpha=0.3); ax.legend(loc="best", fontsize=8)
     axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(f"{info['name']}: sway and yaw errors with the boundary layers", fontsize=9)
     out.append(_save(plt, fig, out_dir / "sway_yaw_errors.png"))
     return out
 

@@ -12,6 +12,7 @@ both the coupling error (zero-order hold of loads) and the hull's integration er
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Dict, List, Sequence
 
@@ -60,12 +61,19 @@ def table(rows: List[Dict[str, float]]) -> str:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m orchestrator.studies.step_study", description=__doc__.split("\n")[0])
-    p.add_argument("--scenario", default="track")
+    scenarios = sorted(f.stem for f in (REPO / "ssp").glob("*.json")
+                       if f.stem not in ("campaign_seeds",) and not f.stem.endswith(".schema"))
+    p.add_argument("--scenario", default="track",
+                   help=f"wiring file ssp/<scenario>.json: {', '.join(scenarios)} (default track)")
     p.add_argument("--stop", type=float, default=30.0, help="simulated time [s]")
     p.add_argument("--steps", type=float, nargs="+", default=[0.1, 0.05, 0.025])
     p.add_argument("--from", dest="t_from", type=float, default=5.0,
                    help="compare from this time on [s] (default 5: after the convergence transient)")
     a = p.parse_args(argv)
+    if a.scenario not in scenarios:
+        print(f"error: --scenario {a.scenario!r}: unknown scenario (known: {', '.join(scenarios)})",
+              file=sys.stderr)
+        return 2
     print(f"{a.scenario}, t = {a.t_from:g}..{a.stop:g} s, reference step {min(a.steps) / 4:g} s\n")
     print(table(study(a.scenario, a.steps, a.stop, a.t_from)))
     return 0

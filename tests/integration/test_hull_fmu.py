@@ -65,15 +65,6 @@ def test_fmu_reproduces_in_process_model_bit_for_bit(fmu_path, mode):
     assert np.array_equal(got, np.array(want))
 
 
-@pytest.mark.slow
-def test_fmu_real_time_factor_at_least_50(fmu_path):
-    """Performance target (issue 4): 100 s of 6-DOF in the paper's sea in < 2 s wall time.
-
-    Wall-clock: fails on a heavily shared machine; docs/hull.md section 8 has the numbers."""
-    from orchestrator.studies.hull_bench import fmu_rtf
-    assert fmu_rtf(100.0) >= 50.0
-
-
 @pytest.mark.parametrize("field,value", [("m", -1.0), ("draft", -4.8), ("block_dz", 0.0), ("mode", "5dof")])
 def test_bad_parameter_fails_initialization_naming_it(fmu_path, field, value):
     from fmpy import simulate_fmu

@@ -70,6 +70,16 @@ def test_ssv_parameter_files_give_the_same_libcosim_run(fixture_wiring, tmp_path
     assert ours.error["a.x1"] < 1e-12
 
 
+def test_libcosim_runner_says_what_it_wrote(fixture_wiring, tmp_path):
+    ssp = export_ssp(load_wiring(fixture_wiring), tmp_path / "fx.ssp")
+    r = subprocess.run([sys.executable, "-m", "orchestrator.engines.libcosim", str(ssp), "--out",
+                        str(tmp_path / "lc.csv"), "--stop-time", "0.1", "--var", "a.x1"],
+                       capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert r.returncode == 0, r.stderr
+    # 10 steps of 0.01 s: libcosim's first row is after its first step
+    assert r.stdout.splitlines()[-1] == f"10 rows to t=0.1 s, 1 variables -> {tmp_path / 'lc.csv'}"
+
+
 def test_ssd_without_a_step_is_refused_before_libcosim_segfaults(fixture_wiring, tmp_path):
     folder = export_ssp(load_wiring(fixture_wiring), tmp_path / "noann")
     ssd = folder / "SystemStructure.ssd"
