@@ -1,4 +1,4 @@
-"""Campaigns: many co-simulations of one wiring file in parallel on Dask (design.md section 7).
+"""Campaigns: many co-simulations of one wiring file in parallel on Dask (docs/campaigns.md).
 
 ``python -m orchestrator sweep CAMPAIGN [--workers N] [--scheduler ADDRESS] [--out DIR]``;
 Python API :func:`run_campaign` (imported lazily, so the CLI parser stays light). Format and usage:

@@ -1,4 +1,4 @@
-"""The orchestrator's one exception hierarchy and the CLI exit codes (design.md section 8).
+"""The orchestrator's one exception hierarchy and the CLI exit codes (README.md, "Command line").
 
 ``BadInput`` (exit 2): the wiring file, a command-line value or an FMU reference is wrong; the
 message starts with the file or component and the entry, and the CLI prints it as one line.

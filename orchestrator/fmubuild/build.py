@@ -5,7 +5,7 @@ the FMU there carries the same source hash. The hash (sha256) covers every bundl
 (sorted relative paths and bytes), the main script, pythonfmu's version, :data:`BUILD_FORMAT` and
 the build's own post-processing sources (build.py, mdpost.py, units.py);
 it is stored in the FMU as ``resources/source_hash.txt``. A stale FMU matters because a module already
-imported by the host wins over the FMU's bundled copy (fmi-notes.md): source and FMU must agree.
+imported by the host wins over the FMU's bundled copy (docs/fmi-tools.md section 1): source and FMU must agree.
 
 After pythonfmu's build the modelDescription.xml is rewritten (:mod:`orchestrator.fmubuild.mdpost`): FMI 2
 units from the descriptions' ``[unit]``, and ``dependencies=""`` on the outputs when the wrapper

@@ -2,7 +2,7 @@
 
 Other engines match *prefixed tag names* (libcosim reads the SSD with boost::property_tree, Ecos
 likewise), so every element is written with the literal prefixes ``ssd:``, ``ssc:``, ``ssv:`` and
-``osp:`` bound at the root (fmi-notes.md). Identifiers (system, component and connector names)
+``osp:`` bound at the root (docs/fmi-tools.md section 3). Identifiers (system, component and connector names)
 must match :data:`IDENTIFIER`.
 """
 from __future__ import annotations

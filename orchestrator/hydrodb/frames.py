@@ -1,11 +1,11 @@
-"""Conversion of Capytaine results to the body frame and phase convention of design.md.
+"""Conversion of Capytaine results to the body frame and phase convention of docs/interfaces.md.
 
 Capytaine works in a z-up frame (x forward, y to port, z up) with time factor e^{-i w t}:
 a quantity x(t) = Re(X e^{-i w t}). Its incident wave of unit amplitude travelling towards
 the direction beta_c (radians, from +x towards +y = port) has the elevation
 zeta = Re(exp(i k (x cos beta_c + y sin beta_c) - i w t)), i.e. cos(w t) at the origin.
 
-Our body frame (design.md section 3) is x forward, y starboard, z down: a rotation by 180 deg
+Our body frame (docs/interfaces.md) is x forward, y starboard, z down: a rotation by 180 deg
 about x, so y -> -y and z -> -z. Generalized vectors (X, Y, Z, K, M, N) transform with
 T6 = diag(1, -1, -1, 1, -1, -1) (moments are rotated like vectors under a proper rotation),
 6x6 matrices (A, B, C_hs) as T6 M T6.

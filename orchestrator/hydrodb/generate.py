@@ -11,7 +11,7 @@ so the xOz/yOz reflection symmetries are used). Rotation centre = reference poin
 centre of flotation at the calm waterline (0, 0, 0); infinite depth, rho = 1025 kg/m^3,
 g = 9.81 m/s^2. Radiation at ``omega_grid()`` plus omega = 0 and omega = inf; diffraction and
 Froude-Krylov for Capytaine wave directions 0..180 deg every 5 deg, extended to 0..360 by the
-xz-plane symmetry (see frames.py). Everything is converted once to the body frame of design.md
+xz-plane symmetry (see frames.py). Everything is converted once to the body frame of docs/interfaces.md
 and to the paper's phase convention (frames.py), then stored by ``fileformat.save``.
 Hydrostatics use a mesh with 2-point Gauss-Legendre quadrature (exact for the box's y^2, x^2
 integrals; the one-point rule underestimates C44 by ~1 %).

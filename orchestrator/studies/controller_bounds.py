@@ -1,4 +1,4 @@
-"""Derivation of the uncertainty bounds F_i of the sliding-mode law (design.md section 5; docs/controller.md).
+"""Derivation of the uncertainty bounds F_i of the sliding-mode law (docs/controller.md).
 
 ``|f_i - f_hat_i| <= F_i`` [m/s^2, m/s^2, rad/s^2] must cover what the nominal model (nominal.py)
 leaves out, at the paper's sea state (following sea, Hs 5 m, w0 0.69 rad/s; wind 30 m/s,
@@ -23,12 +23,12 @@ encounter angles |chi| <= chi_max (the heading stays near the following-sea dire
 (``db.excitation``, Froude-Krylov + diffraction) when it is available, else from the closed-form
 Froude-Krylov force on the box (pressure of the undisturbed deep-water wave integrated over the
 wetted faces; :func:`froude_krylov_std`, within 3 % of the database's Froude-Krylov part) times
-``diffraction_factor``. With ``fk_twice`` (the paper's default, design.md section 4: the hull's
+``diffraction_factor``. With ``fk_twice`` (the paper's default, docs/hull.md: the hull's
 hydrostatics under the wave already contain the Froude-Krylov force, and the excitation adds it
 again) the bound is n_sigma (sigma_FK + sigma_total) (triangle inequality on the std).
 Wind (Isherwood, |C_X| <= 1.21, |C_Y| <= 0.59, |C_N| <= 0.07 for this flush barge,
-physics-data.md section 1) at the relative speed V_wind + u_peak; current (OCIMF form with
-|C_Xc| <= 0.05, |C_Yc| <= 0.644, |C_Nc| <= 0.10; physics-data.md section 3) at V_current.
+docs/environment.md) at the relative speed V_wind + u_peak; current (OCIMF form with
+|C_Xc| <= 0.05, |C_Yc| <= 0.644, |C_Nc| <= 0.10; docs/environment.md) at V_current.
 No FMI imports.
 """
 from __future__ import annotations
@@ -43,7 +43,7 @@ from fmus.common.vessel import BEAM, DRAFT, G, LPP, RHO_AIR, RHO_WATER
 from fmus.controller.nominal import NominalParams
 
 #: low-frequency (w -> 0) added masses of the box [kg, kg, kg m^2], used if the hydrodynamic
-#: database is unavailable (physics-data.md section 3: A11(0) ~ 0.94e6 kg, A22(0) ~ 5.87e6 kg;
+#: database is unavailable (docs/hydrodb.md: A11(0) ~ 0.94e6 kg, A22(0) ~ 5.87e6 kg;
 #: A66(0) from strip theory A22(0) L^2/12)
 A_ZERO_ESTIMATE = (0.94e6, 5.87e6, 5.87e6 * LPP**2 / 12.0)
 

@@ -3,7 +3,7 @@
 Measures (median of 5 repeats, in-process, single thread of the calling interpreter):
 
 * one ``Environment.do_step`` of the slave class (everything a co-simulation step costs here,
-  without the FMI call overhead of ~1.5 us, fmi-notes.md);
+  without the FMI call overhead of ~1.5 us, measured by `python -m orchestrator bench --only master`);
 * one wave-excitation evaluation (6 loads + zeta) and its cost per wave component;
 * wind and current loads;
 * the sea-state elevation under the hull's blocks (20 x 10 columns = 200 points, the paper's

@@ -1,7 +1,7 @@
 """Micro-benchmarks of the propulsion FMU: ``run_benchmarks() -> [(name, value, unit), ...]``.
 
 Median of 5 repeats, in-process, in the calling interpreter (no FMI call overhead, which adds
-~1.5 us per doStep and ~2.5 us per get/set call, fmi-notes.md):
+~1.5 us per doStep and ~2.5 us per get/set call, measured by `python -m orchestrator bench --only master`):
 
 * the propeller limit logic (thrust inversion + limits) in its three branches: unsaturated,
   torque-limited (two root solves), speed-limited astern;

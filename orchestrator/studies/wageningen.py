@@ -2,7 +2,7 @@
 
     K_T = sum C J^s (P/D)^t (A_E/A_0)^u Z^v    (39 terms),   K_Q likewise (47 terms)
 
-Coefficients: physics-data.md section 2.3 (from Fossen's MSS ``WageningData.txt``, after
+Coefficients: docs/propulsion.md (from Fossen's MSS ``WageningData.txt``, after
 Bernitsas, Ray & Kinley 1981). Valid for 0.5 <= P/D <= 1.4, 0.3 <= A_E/A_0 <= 1.05, 2 <= Z <= 7.
 Used as the independent first-quadrant reference for the four-quadrant series
 (:mod:`fmus.propulsion.fourquadrant`); J = V_a / (n D) with n in rev/s. No FMI imports.

@@ -1,4 +1,4 @@
-"""Conformance of every built FMU: what other FMI tools rely on (design.md section 7).
+"""Conformance of every built FMU: what other FMI tools rely on (docs/fmi-tools.md).
 
 Per FMU: ``fmpy validate`` reports no problem; outputs have ``initial="exact"``; non-Real variables
 are not continuous; every variable has a description, Real descriptions end in ``[unit]`` and the

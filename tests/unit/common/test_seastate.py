@@ -1,7 +1,7 @@
 """Sea state (fmus/common/seastate.py): MPM spectrum, the random realization, the elevation.
 
 Closed-form references: S(w) = A/w^5 exp(-B/w^4) with A = 5/16 Hs^2 w0^4, B = 5/4 w0^4 has
-dS/dw = 0 at w0 and integral Hs^2/16 (design.md section 4; data/physics-data.md section 5).
+dS/dw = 0 at w0 and integral Hs^2/16 (docs/environment.md).
 """
 import math
 
@@ -33,7 +33,7 @@ def test_spectrum_integral_is_m0(Hs, w0):
 
 
 def test_spectrum_value_paper_sea():
-    # physics-data.md section 5: S(0.69) = 3.244 m^2 s for Hs = 5 m, w0 = 0.69 rad/s (4 digits)
+    # docs/environment.md: S(0.69) = 3.244 m^2 s for Hs = 5 m, w0 = 0.69 rad/s (4 digits)
     assert_allclose(S(0.69), 3.244, atol=5e-4)
     assert S(0.0) == 0.0
 

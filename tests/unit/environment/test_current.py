@@ -1,7 +1,7 @@
 """Current loads (fmus/environment/current.py): OCIMF form with the public substitute.
 
 Hand references: q = 0.5 rho V^2 L T with rho 1025, L 100 m, T 4.8 m (q = 246 000 N at 1 m/s);
-C_Xc0 = 0.014, C_Yc90 = 0.644, C_Nc_munk = 0.20 (data/physics-data.md section 3).
+C_Xc0 = 0.014, C_Yc90 = 0.644, C_Nc_munk = 0.20 (docs/environment.md).
 """
 import math
 
@@ -78,7 +78,7 @@ def test_mirror_symmetry_port_starboard():
 
 
 def test_munk_default_matches_low_frequency_added_mass():
-    # physics-data.md section 7: A22(0) ~ 5.87e6 kg, A11(0) ~ 0.94e6 kg (Capytaine, 3 digits)
+    # docs/hydrodb.md: A22(0) ~ 5.87e6 kg, A11(0) ~ 0.94e6 kg (Capytaine, 3 digits)
     c = (5.87e6 - 0.94e6) / (Q1 * 100.0)
     assert_allclose(CurrentParams().C_Nc_munk, c, rtol=0.01)
 

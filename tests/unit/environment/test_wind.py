@@ -1,6 +1,6 @@
 """Isherwood wind loads (fmus/environment/isherwood.py, wind.py, flow.py).
 
-References: the barge coefficients of data/physics-data.md section 1 (computed there from MSS's
+References: the barge coefficients of docs/environment.md (computed there from MSS's
 table, 3 decimals) and hand calculations of 0.5 rho_air V^2 A C.
 """
 import math
@@ -15,7 +15,7 @@ from fmus.environment.flow import relative_flow
 from fmus.environment.isherwood import isherwood_table
 from fmus.environment.wind import WindModel, WindParams
 
-# physics-data.md section 1, barge (A_L 160, A_T 32, A_SS 0, S 103.2, C 50, M 0, L 100, B 20):
+# docs/environment.md, barge (A_L 160, A_T 32, A_SS 0, S 103.2, C 50, M 0, L 100, B 20):
 # gamma_deg: (C_X, C_Y, C_N), MSS sign convention (table side)
 BARGE = {0: (-1.211, 0.0, 0.0), 30: (-1.080, 0.239, 0.044), 60: (-0.741, 0.587, -0.008),
          90: (-0.100, 0.581, 0.009), 120: (0.127, 0.477, -0.047), 150: (0.793, 0.251, -0.063),

@@ -1,4 +1,4 @@
-"""Frame, heading and phase conversion from Capytaine to the body frame of design.md."""
+"""Frame, heading and phase conversion from Capytaine to the body frame of docs/interfaces.md."""
 import numpy as np
 from numpy.testing import assert_allclose
 

@@ -1,5 +1,5 @@
-"""Four-quadrant B4-70 series vs the check values of physics-data.md 2.2 and the Wageningen
-first-quadrant polynomials (physics-data.md 2.3)."""
+"""Four-quadrant B4-70 series vs the check values of docs/propulsion.md and the Wageningen
+first-quadrant polynomials (docs/propulsion.md)."""
 import math
 
 import numpy as np
@@ -9,7 +9,7 @@ from fmus.propulsion.fourquadrant import (ct_cq, ct_cq_array, ct_deriv, cq_deriv
                                           kt_kq_from_star)
 from orchestrator.studies.wageningen import kt_kq
 
-# physics-data.md 2.2 "Evaluated series": beta [deg], C_T*, C_Q*
+# the series evaluated by hand: beta [deg], C_T*, C_Q*
 TABLE = [(-180, -0.1828, -0.03307), (-150, 0.1015, 0.01257), (-120, 0.6383, 0.09846),
          (-90, 0.7081, 0.09626), (-60, 0.8216, 0.12267), (-30, 0.5088, 0.07030),
          (0, 0.2344, 0.03507), (30, -0.0608, -0.00679), (60, -0.6070, -0.09159),

@@ -16,7 +16,7 @@ D = PROP.p.D_pr
 
 
 def hand_thrust_torque(n, u, D=D, w_f=0.1):
-    """Eqs 13-16 written out independently of the module (beta via rev/s, physics-data 2.1)."""
+    """Eqs 13-16 written out independently of the module (beta via rev/s, docs/propulsion.md)."""
     Va = (1 - w_f) * u
     n_rev = n / (2 * math.pi)
     beta = math.atan2(Va, 0.7 * math.pi * n_rev * D)

@@ -19,7 +19,7 @@ def qA(V):
 
 def test_default_geometry_and_slope():
     assert math.sqrt(P.AR * P.A_rud) < 4.8                    # AR-6 span fits under the draft
-    assert_allclose(whicker_fehlner_slope(6.0), 4.176, atol=5e-4)  # physics-data.md 4
+    assert_allclose(whicker_fehlner_slope(6.0), 4.176, atol=5e-4)  # docs/propulsion.md (Whicker & Fehlner)
     assert_allclose(math.degrees(RUD.alpha_stall), 17.15, atol=0.01)
 
 
