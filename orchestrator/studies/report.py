@@ -13,6 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Dict, List, Optional
 
+import numpy as np
+
 from orchestrator.core.errors import SimulationFailed
 from orchestrator.studies.plots import plot_results
 from orchestrator.studies.scenario_metrics import scenario_metrics
@@ -137,7 +139,8 @@ def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
         if res.status != "ok":
             metrics[name] = {"status": res.status, "message": res.message}
             continue
-        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=res.wall_time, rtf=res.rtf)
+        metrics[name] = dict(scenario_metrics(out / name), **motion_summary(out / name), status="ok",
+                             wall_time=res.wall_time, rtf=res.rtf)
     return metrics
 
 
@@ -171,7 +174,7 @@ def existing_metrics(out: Path, runs_dir: Path = Path("results")) -> Dict[str, D
         if run.get("status") != "ok":
             metrics[name] = {"status": run.get("status"), "message": run.get("message", "")}
             continue
-        metrics[name] = dict(scenario_metrics(folder), status="ok", wall_time=run["wall_time_s"],
+        metrics[name] = dict(scenario_metrics(folder), **motion_summary(folder), status="ok", wall_time=run["wall_time_s"],
                              rtf=run["rtf"], folder=str(folder))
     return metrics
 
@@ -187,6 +190,29 @@ def table(metrics: Dict[str, Dict]) -> str:
         cells = [r.scenario, r.quantity, r.paper, ours, r.criterion, ok, note]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(lines)
+
+
+def motion_summary(folder: Path) -> Dict[str, float]:
+    """Ranges the docs quote from a 6-DOF run: heave z, pitch, roll [m, deg], heading [rad], x at the end [m]."""
+    import math
+    from orchestrator.core.results import read_csv
+    d = read_csv(folder)
+    if "hull.theta" not in d or not np.any(d["hull.theta"]):
+        return {}
+    deg = math.degrees(1.0)
+    return {"z_min": float(d["hull.z"].min()), "z_max": float(d["hull.z"].max()),
+            "theta_min_deg": float(d["hull.theta"].min() * deg), "theta_max_deg": float(d["hull.theta"].max() * deg),
+            "phi_maxabs_deg": float(np.abs(d["hull.phi"]).max() * deg),
+            "psi_maxabs": float(np.abs(d["hull.psi"]).max()), "x_final": float(d["hull.x"][-1])}
+
+
+def write_metrics(out: Path, metrics: Dict[str, Dict]) -> None:
+    """``out/<scenario>/metrics.json``: the numbers of the report table (the docs' drift tests read them)."""
+    import json
+    for name, m in metrics.items():
+        (out / name).mkdir(parents=True, exist_ok=True)
+        keep = {k: v for k, v in m.items() if k not in ("wall_time", "rtf", "folder")}
+        (out / name / "metrics.json").write_text(json.dumps(keep, indent=1, sort_keys=True) + "\n")
 
 
 def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
@@ -206,4 +232,5 @@ def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
             parts.append(f"![{png.stem}]({rel})\n")
     path = out / "report.md"
     path.write_text("\n".join(parts))
+    write_metrics(out, metrics)
     return path

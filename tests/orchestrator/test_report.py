@@ -48,6 +48,7 @@ def _fake_run(folder, name, **changes):
 def test_reuse_finds_the_runs_that_run_writes(tmp_path, monkeypatch):
     import orchestrator.studies.report as report
     monkeypatch.setattr(report, "scenario_metrics", lambda folder: {"from": str(folder)})
+    monkeypatch.setattr(report, "motion_summary", lambda folder: {})
     runs = tmp_path / "results"
     _fake_run(runs / "track", "track")
     _fake_run(runs / "track_3dof", "track_3dof", stop=10.0)                  # a shortened run
