@@ -129,3 +129,9 @@ def _resolves(dotted: str) -> bool:
             obj = getattr(obj, attr)
         return True
     return False
+
+
+@pytest.mark.parametrize("doc", ["docs/hull.md", "docs/propulsion.md", "docs/environment.md", "ssp/README.md"])
+def test_moment_units_are_spelled_as_the_fmus_declare_them(doc):
+    """The FMUs declare moments in `N m` (checked against the built FMUs by the tables above)."""
+    assert "N.m" not in (REPO / doc).read_text()
