@@ -1,7 +1,7 @@
 """The task one Dask worker runs: one co-simulation of one case, then its metrics.
 
 pythonfmu runs every FMU in the interpreter of the host process, and all pythonfmu FMUs of a process
-share ``sys.modules`` (docs fmi-notes.md): two runs must never overlap in one process. Workers are
+share ``sys.modules`` (docs/fmi-tools.md section 1): two runs must never overlap in one process. Workers are
 started with one thread (``threads_per_worker=1``); :data:`_ONE_RUN` also serializes runs if a worker
 was started with more threads. Each run creates, initializes and frees its own FMU instances
 (:func:`orchestrator.session.runner.run`), so runs in one worker process follow each other cleanly.
@@ -78,7 +78,8 @@ def _simulate(task: Task, system: System) -> Dict[str, Any]:
     from orchestrator.session.runner import run
     exp = task.experiment
     result = run(system, out_dir=task.out_dir, stop_time=exp.get("stop"), step=exp.get("step"),
-                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=None)
+                 overrides=task.overrides, algorithm=exp.get("algorithm"), quiet=True, plots=None,
+                 overwrite=True)  # the campaign decides what a case folder holds (resume)
     row: Dict[str, Any] = {"status": result.status, "error": " ".join(result.message.split()),
                            "sim_wall_time_s": result.wall_time}
     if result.status == "ok":

@@ -1,7 +1,8 @@
 """``run()``: the Python API behind ``python -m orchestrator run`` (used by campaigns and reports).
 
 ``run(system_or_path, ...)`` loads and validates the wiring file (building missing or stale FMUs),
-applies command-line style changes (stop time, step, algorithm, ``inst.var`` overrides), runs the
+applies command-line style changes (stop time, step, algorithm, ``inst.var`` / ``set.var``
+overrides: :mod:`orchestrator.session.overrides`), runs the
 :class:`~orchestrator.core.master.Master` and writes ``results.csv`` and ``run.json`` into ``out_dir``
 (default ``results/<name>/`` under the current directory). Bad input raises
 :class:`~orchestrator.core.errors.BadInput`; a failed or interrupted run returns a :class:`RunResult`
@@ -24,7 +25,7 @@ from orchestrator.core.recorder import CsvRecorder, write_run_json
 from orchestrator.core.system import Experiment, System
 from orchestrator.formats.wiring import check_experiment
 from orchestrator.session.loading import load_wiring
-from orchestrator.formats.wiring_checks import typed_value
+from orchestrator.session.overrides import apply_overrides
 
 
 #: ``results folder -> figures written`` (e.g. orchestrator.studies.plots.plot_results)
@@ -43,18 +44,17 @@ class RunResult:
     message: str = ""
     exit_code: int = 0
     figures: Tuple[Path, ...] = ()     # PNGs the plotter wrote
+    warnings: Tuple[Dict[str, Any], ...] = ()   # run.json "warnings" (see format_warning)
 
 
-def apply_overrides(system: System, overrides: Optional[Mapping[str, Any]]) -> System:
-    """``{"inst.var": value}`` (values typed or strings as from ``--set``) applied to parameters."""
-    for key, value in (overrides or {}).items():
-        inst, _, var = key.partition(".")
-        where = f"--set {key}"
-        if inst not in system.components or not var:
-            raise BadInput(f"{where}: unknown instance {inst!r} (known: {', '.join(system.components)})")
-        name, typed = typed_value(system.components[inst].model, var, value, f"{where}")
-        system = system.with_parameters(inst, {name: typed})
-    return system
+def format_warning(w: Mapping[str, Any]) -> str:
+    """One line for stderr: ``warning: controller at t=0 (WARNING, 2000 times): text``."""
+    where = w.get("instance") or "master"
+    at = "" if w.get("time") is None else f" at t={w['time']:g}"
+    count = w.get("count", 1)
+    times = f", {count} times" if count != 1 else ""
+    first = " (first)" if count != 1 and at else ""
+    return f"warning: {where}{at}{first} ({w.get('status', 'WARNING')}{times}): {w['message']}"
 
 
 def _prepare(system_or_path, stop_time, step, algorithm, overrides) -> System:
@@ -70,16 +70,24 @@ def _prepare(system_or_path, stop_time, step, algorithm, overrides) -> System:
 
 def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, step=None,
         overrides=None, algorithm=None, quiet: bool = True, plots: Optional[Plotter] = None,
-        decimate: int = 1) -> RunResult:
+        decimate: int = 1, overwrite: bool = False) -> RunResult:
     """Run a system; see the module docstring. ``decimate``: record every N-th step; ``plots``:
     called with the results folder after a successful run (e.g.
-    :func:`orchestrator.studies.plots.plot_results`), returns the figures it wrote."""
+    :func:`orchestrator.studies.plots.plot_results`), returns the figures it wrote;
+    ``overwrite``: write into the folder even if it holds results of another wiring file
+    (otherwise the next free ``<folder>-2``, ``-3``, ... is used, see :func:`output_folder`)."""
     system = _prepare(system_or_path, stop_time, step, algorithm, overrides)
     if isinstance(decimate, bool) or not isinstance(decimate, int) or decimate < 1:
         raise BadInput(f"--decimate = {decimate!r} must be an integer >= 1")
-    out = Path(out_dir) if out_dir is not None else Path("results") / system.name
+    wanted = Path(out_dir) if out_dir is not None else Path("results") / system.name
+    out = wanted if overwrite else output_folder(wanted, system.sha256)
     out.mkdir(parents=True, exist_ok=True)
     info = _run_info(system, out, decimate, overrides)
+    if out != wanted:
+        info["warnings"].append({"instance": None, "status": "WARNING", "time": None, "count": 1,
+                                 "message": f"{wanted} holds results of another wiring file "
+                                 f"({_wiring_of(wanted).get('path')}); these results are in {out} "
+                                 "(--overwrite replaces them instead)"})
     write_run_json(out / "run.json", info)
     result = _execute(system, out, info, decimate, quiet)
     if plots is not None and result.status == "ok":
@@ -88,6 +96,34 @@ def run(system_or_path: Union[str, Path, System], out_dir=None, stop_time=None, 
         write_run_json(out / "run.json", info)
         result = replace(result, figures=tuple(figures))
     return result
+
+
+def _wiring_of(folder: Path) -> Optional[Dict[str, Any]]:
+    """``run.json["wiring"]`` of a results folder, or None (no run.json or unreadable)."""
+    import json
+    try:
+        wiring = json.loads((folder / "run.json").read_text(encoding="utf-8")).get("wiring")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return wiring if isinstance(wiring, dict) else None
+
+
+def output_folder(wanted: Path, sha256: str) -> Path:
+    """``wanted``, unless its run.json names a wiring file with another hash: then the first of
+    ``wanted-2``, ``wanted-3``, ... that is empty or holds results of this wiring file."""
+    k = 1
+    folder = wanted
+    while True:
+        wiring = _wiring_of(folder)
+        if wiring is None or wiring.get("sha256") == sha256:
+            return folder
+        k += 1
+        folder = wanted.with_name(f"{wanted.name}-{k}")
+
+
+def _plan_warnings(plan) -> List[Dict[str, Any]]:
+    return [{"instance": None, "status": "WARNING", "time": None, "message": w, "count": 1}
+            for w in plan.warnings]
 
 
 def _loop(master: Master, rec: CsvRecorder, bar: Progress, stop: "_StopFlag", decimate: int,
@@ -139,12 +175,13 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
                     rows=rec.rows_written, rtf=sim / wall if wall > 0 else None,
                     init_time_s=init, stepping_rtf=sim / (wall - init) if wall > init else None,
                     close_problems=master.close_problems,
+                    warnings=info["warnings"] + master.fmu_warnings(),
                     finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
         write_run_json(out / "run.json", info)
     if error is not None:
         raise error
-    return RunResult(status, out, out / "results.csv", out / "run.json", wall,
-                     info["rtf"] or 0.0, pos["k"], message, 0 if status == "ok" else 1)
+    return RunResult(status, out, out / "results.csv", out / "run.json", wall, info["rtf"] or 0.0,
+                     pos["k"], message, 0 if status == "ok" else 1, warnings=tuple(info["warnings"]))
 
 
 class _StopFlag:
@@ -182,7 +219,7 @@ def _run_info(system: System, out: Path, decimate: int, overrides) -> Dict[str, 
         "wiring": {"path": str(system.path) if system.path else None, "sha256": system.sha256},
         "algorithm": exp.algorithm, "start": exp.start, "stop": exp.stop, "step": exp.step,
         "n_steps": exp.n_steps, "decimate": decimate, "order": list(plan.order),
-        "warnings": list(plan.warnings),
+        "warnings": _plan_warnings(plan),
         "fmus": {n: {"fmu": c.fmu, "path": str(c.path), "guid": c.model.guid}
                  for n, c in system.components.items()},
         "parameters": {n: c.parameters for n, c in system.components.items()},

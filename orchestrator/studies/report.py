@@ -8,9 +8,12 @@ section 4), each row saying whether it agrees under a stated criterion and, if n
 from __future__ import annotations
 
 import datetime as _dt
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Dict, List, Optional
+
+import numpy as np
 
 from orchestrator.core.errors import SimulationFailed
 from orchestrator.studies.plots import plot_results
@@ -131,28 +134,48 @@ def run_scenarios(out: Path, quiet=True) -> Dict[str, Dict]:
     from orchestrator.session.runner import run
     metrics: Dict[str, Dict] = {"hull": hull_statics(out)}
     for name in SCENARIOS:
-        res = run(REPO / "ssp" / f"{name}.json", out_dir=out / name, quiet=quiet, plots=plot_results)
+        res = run(REPO / "ssp" / f"{name}.json", out_dir=out / name, quiet=quiet, plots=plot_results,
+                  overwrite=True)  # the report owns its scenario folders
         if res.status != "ok":
             metrics[name] = {"status": res.status, "message": res.message}
             continue
-        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=res.wall_time, rtf=res.rtf)
+        metrics[name] = dict(scenario_metrics(out / name), **motion_summary(out / name), status="ok",
+                             wall_time=res.wall_time, rtf=res.rtf)
     return metrics
 
 
-def existing_metrics(out: Path) -> Dict[str, Dict]:
-    """Metrics of runs already in ``out/<scenario>/`` (``report --reuse``)."""
-    from orchestrator.core.results import read_run
+def _scenario_run(folder: Path, name: str) -> Optional[Dict]:
+    """run.json of a finished full-length run of ``ssp/<name>.json`` in ``folder``, or None."""
+    import hashlib
+    import json
+    wiring = REPO / "ssp" / f"{name}.json"
+    try:
+        run = json.loads((folder / "run.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    stop = json.loads(wiring.read_text(encoding="utf-8"))["experiment"]["stop"]
+    same = run.get("wiring", {}).get("sha256") == hashlib.sha256(wiring.read_bytes()).hexdigest()
+    return run if same and not run.get("overrides") and run.get("stop") == stop else None
+
+
+def existing_metrics(out: Path, runs_dir: Path = Path("results")) -> Dict[str, Dict]:
+    """Metrics of runs already there (``report --reuse``): per scenario ``out/<scenario>/``, else
+    ``runs_dir/<scenario>/`` where ``python -m orchestrator run ssp/<scenario>.json`` writes; a run
+    counts if it is of the shipped wiring file (same hash), full length and without overrides."""
     metrics: Dict[str, Dict] = {"hull": hull_statics(out)}
     for name in SCENARIOS:
-        if not (out / name / "run.json").exists():
-            metrics[name] = {"status": "missing", "message": f"no run in {out / name}"}
+        folders = [out / name, runs_dir / name]
+        found = [(f, r) for f, r in ((f, _scenario_run(f, name)) for f in folders) if r is not None]
+        if not found:
+            metrics[name] = {"status": "missing", "message": f"no full-length run of ssp/{name}.json in "
+                             f"{' or '.join(str(f) for f in folders)}"}
             continue
-        run = read_run(out / name)
+        folder, run = sorted(found, key=lambda fr: fr[1].get("status") != "ok")[0]
         if run.get("status") != "ok":
             metrics[name] = {"status": run.get("status"), "message": run.get("message", "")}
             continue
-        metrics[name] = dict(scenario_metrics(out / name), status="ok", wall_time=run["wall_time_s"],
-                             rtf=run["rtf"])
+        metrics[name] = dict(scenario_metrics(folder), **motion_summary(folder), status="ok", wall_time=run["wall_time_s"],
+                             rtf=run["rtf"], folder=str(folder))
     return metrics
 
 
@@ -169,6 +192,29 @@ def table(metrics: Dict[str, Dict]) -> str:
     return "\n".join(lines)
 
 
+def motion_summary(folder: Path) -> Dict[str, float]:
+    """Ranges the docs quote from a 6-DOF run: heave z, pitch, roll [m, deg], heading [rad], x at the end [m]."""
+    import math
+    from orchestrator.core.results import read_csv
+    d = read_csv(folder)
+    if "hull.theta" not in d or not np.any(d["hull.theta"]):
+        return {}
+    deg = math.degrees(1.0)
+    return {"z_min": float(d["hull.z"].min()), "z_max": float(d["hull.z"].max()),
+            "theta_min_deg": float(d["hull.theta"].min() * deg), "theta_max_deg": float(d["hull.theta"].max() * deg),
+            "phi_maxabs_deg": float(np.abs(d["hull.phi"]).max() * deg),
+            "psi_maxabs": float(np.abs(d["hull.psi"]).max()), "x_final": float(d["hull.x"][-1])}
+
+
+def write_metrics(out: Path, metrics: Dict[str, Dict]) -> None:
+    """``out/<scenario>/metrics.json``: the numbers of the report table (the docs' drift tests read them)."""
+    import json
+    for name, m in metrics.items():
+        (out / name).mkdir(parents=True, exist_ok=True)
+        keep = {k: v for k, v in m.items() if k not in ("wall_time", "rtf", "folder")}
+        (out / name / "metrics.json").write_text(json.dumps(keep, indent=1, sort_keys=True) + "\n")
+
+
 def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
     parts = [f"# Our model against Khaled & Chalhoub (2010), section 4",
              f"Generated by `python -m orchestrator report` on {_dt.date.today().isoformat()}.", "",
@@ -180,9 +226,11 @@ def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
         if m.get("status") != "ok":
             parts.append(f"Run {m.get('status')}: {m.get('message', '')}\n")
             continue
-        parts.append(f"Wall time {m['wall_time']:.1f} s, real-time factor {m['rtf']:.1f}.\n")
-        for png in sorted((out / name).glob("*.png")):
-            parts.append(f"![{png.stem}]({name}/{png.name})\n")
+        folder = Path(m.get("folder", out / name))
+        for png in sorted(folder.glob("*.png")):
+            rel = Path(os.path.relpath(png, out)).as_posix()
+            parts.append(f"![{png.stem}]({rel})\n")
     path = out / "report.md"
     path.write_text("\n".join(parts))
+    write_metrics(out, metrics)
     return path

@@ -1,4 +1,4 @@
-"""Conformance of every built FMU: what other FMI tools rely on (design.md section 7).
+"""Conformance of every built FMU: what other FMI tools rely on (docs/fmi-tools.md).
 
 Per FMU: ``fmpy validate`` reports no problem; outputs are ``initial="calculated"`` and listed in
 ``InitialUnknowns``, and read right after initialization they are what the FMU computed; non-Real variables
