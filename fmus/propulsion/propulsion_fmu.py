@@ -41,7 +41,7 @@ _PARAMETERS = (
     ("F_sway_max", _THR.F_sway_max, "side thruster force limit [N]"),
     ("x_t", _THR.x_t, "side thruster position x, body axes [m]"),
     ("z_t", _THR.z_t, "side thruster position z, body axes [m]"),
-    ("rho", RHO_WATER, "water density [kg/m3]"),
+    ("rho", RHO_WATER, "water density [kg/m^3]"),
 )
 _INPUTS = (
     ("F_th_cmd", "commanded propeller thrust [N]"),

@@ -115,3 +115,22 @@ def test_runs_alone_in_fmpy_simulate_fmu(fmu, md):
     assert outputs and set(outputs) <= set(result.dtype.names)
     bad = [name for name in outputs if not np.all(np.isfinite(result[name]))]
     assert bad == []
+
+
+def test_model_has_a_description_and_an_author(md):
+    assert md.description and len(md.description) > 20 and md.author
+
+
+def test_angles_display_in_degrees(md):
+    angles = [v for v in md.modelVariables if v.type == "Real" and v.unit in ("rad", "rad/s")]
+    assert angles and all(v.displayUnit == {"rad": "deg", "rad/s": "deg/s"}[v.unit] for v in angles)
+    defs = {u.name: {d.name: d.factor for d in u.displayUnits} for u in md.unitDefinitions}
+    assert abs(defs["rad"]["deg"] - 180 / np.pi) < 1e-12
+
+
+def test_one_unit_spelling(md):
+    """Products with a space, powers with ^ (``N m``, ``kg m^2``, ``m/s^2``): no ``.`` or bare digits."""
+    import re
+    bad = [(v.name, v.unit) for v in md.modelVariables if v.unit and
+           (re.search(r"[A-Za-z]\.[A-Za-z]", v.unit) or re.search(r"[A-Za-z]\d", v.unit))]
+    assert bad == []

@@ -19,14 +19,16 @@ ERROR = 3  # fmi2Error
 
 
 class Logged:
-    def __init__(self):
-        self.messages = []
+    """The FMU's log messages (the master's callback struct, kept alive with the instance)."""
 
-    def __call__(self, component, instance, status, category, message):
-        self.messages.append((status, message.decode()))
+    def __init__(self):
+        from collections import deque
+        from orchestrator.core.instance import _callbacks
+        self.sink = deque()
+        self.callbacks = _callbacks(self.sink)
 
     def errors(self):
-        return " | ".join(m for s, m in self.messages if s >= ERROR)
+        return " | ".join(m for s, m in self.sink if s in ("ERROR", "FATAL"))
 
 
 @pytest.fixture(scope="module", params=NAMES)
@@ -39,10 +41,9 @@ def _slave(unpacked, name="x", init=True):
     _, md, folder = unpacked
     log = Logged()
     s = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier,
-                  instanceName=name, fmiCallLogger=None)
-    s.instantiate(loggingOn=True, callbacks=None)
+                  instanceName=name)
+    s.instantiate(loggingOn=True, callbacks=log.callbacks)
     s._log = log
-    s.callbacks.logger = s.callbacks.logger.__class__(log)
     if init:
         s.setupExperiment(startTime=0.0)
         s.enterInitializationMode()

@@ -168,3 +168,12 @@ def test_system_name_becomes_an_ssp_identifier(wiring, tmp_path):
     root = ssd_of(export_ssp(load_wiring(path), tmp_path / "named.ssp"))
     assert root.get("name") == "two_mass_v2"
     assert root.find("ssd:System", P).get("name") == "two_mass_v2"
+
+
+def test_real_parameters_carry_their_units_and_our_annotation_has_our_namespace(archive):
+    root = ssd_of(archive)
+    units = {p.get("name"): p.find("ssv:Real", P).get("unit") for p in root.iter(f"{{{NS['ssv']}}}Parameter")
+             if p.find("ssv:Real", P) is not None}
+    assert units["kc"] == "N/m" and units["x1_init"] == "m"
+    assert NS["orch"].startswith("urn:") and "example" not in NS["orch"]
+    assert root.find(".//orch:Experiment", {"orch": NS["orch"]}) is not None
