@@ -14,8 +14,13 @@ loads are in body axes about o [N, N m]. Zero-speed transfer functions are used 
 wave frequency, as in the paper (WAMIT at zero speed); the Doppler shift of the encounter
 enters only through the phase at the moving position.
 
-``part`` = "total" (Froude-Krylov + diffraction, the paper's choice) or "diffraction" (when
-the hull's nonlinear buoyancy already holds the Froude-Krylov part).
+``part`` = "total" (Froude-Krylov + diffraction in all six modes, the paper's choice) or
+"diffraction": the Froude-Krylov part is removed only in the modes where the hull's block-mesh
+buoyancy already carries the incident-wave pressure. That buoyancy acts along the NED vertical,
+so it supplies heave, roll and pitch (Z, K, M) but no surge, sway or yaw force at level trim
+(measured at a fixed pose in the paper's sea: std 0 in X, Y, N; heave and pitch follow the
+database's Froude-Krylov force with correlation 0.98 and 0.99). So "diffraction" keeps the total
+excitation in X, Y, N and the diffraction part in Z, K, M (:data:`DIFFRACTION_MODES`).
 
 Speed: the database is sampled once, at construction, on a uniform periodic grid of
 ``n_headings`` encounter angles (default 72: 5 deg, the heading step of the hydrodynamic
@@ -35,6 +40,18 @@ from fmus.common.params import require_choice, require_int
 from fmus.common.seastate import SeaState
 
 WAVE_FORCE_CHOICES = ("total", "diffraction")
+#: modes whose Froude-Krylov part the hull's mesh buoyancy carries: heave, roll, pitch (0-based)
+DIFFRACTION_MODES = (2, 3, 4)
+
+
+def excitation_per_mode(database, w, chi: float, wave_force: str) -> np.ndarray:
+    """Excitation (len(w), 6) of the ``wave_force`` option: total, or total in X, Y, N and
+    diffraction in Z, K, M (module docstring) [N/m, N m/m per unit amplitude]."""
+    x = np.array(database.excitation(w, chi, "total"), dtype=complex)
+    if wave_force == "diffraction":
+        d = np.asarray(database.excitation(w, chi, "diffraction"))
+        x[:, DIFFRACTION_MODES] = d[:, DIFFRACTION_MODES]
+    return x
 TWO_PI = 2.0 * math.pi
 
 
@@ -67,7 +84,7 @@ class WaveExcitation:
         table[:, 6, :] = amp
         if database is not None and amp.size:
             for m in range(n):
-                x = np.asarray(database.excitation(self._wt, m * self.dchi, self.part))
+                x = excitation_per_mode(database, self._wt, m * self.dchi, self.part)
                 if x.shape != (amp.size, 6):
                     raise ValueError(f"database.excitation returned shape {x.shape}, "
                                      f"expected {(amp.size, 6)}")

@@ -1,11 +1,15 @@
-"""Derivation of the uncertainty bounds F_i of the sliding-mode law (design.md section 5; docs/controller.md).
+"""Derivation of the uncertainty bounds F_i of the sliding-mode law (docs/controller.md section 3).
 
 ``|f_i - f_hat_i| <= F_i`` [m/s^2, m/s^2, rad/s^2] must cover what the nominal model (nominal.py)
-leaves out, at the paper's sea state (following sea, Hs 5 m, w0 0.69 rad/s; wind 30 m/s,
-current 1 m/s). Per DOF i with nominal inertia M_i, the bound is split into
+leaves out on a given plant (``UncertaintySpec.plant``: the "3dof" or the "6dof" hull), at the
+paper's sea state (following sea, Hs 5 m, w0 0.69 rad/s; wind 30 m/s, current 1 m/s). Per DOF i
+with nominal inertia M_i, the bound is split into
 
-* a load part ``F0_i`` (divided by M_i): wave excitation, wind, current, damping-rate error,
-  and for surge/sway the yaw-uncertainty coupling of the "ned" formulation (F_3 |e_12|);
+* a load part ``F0_i`` (divided by M_i): wave excitation, wind, the relative-flow hull loads
+  (cross-flow drag, friction, Munk moment; fmus/environment/current.py) minus the added-mass
+  Coriolis terms the nominal model has and the hull has not, the damping-rate error, for the
+  6-DOF hull the heave/roll/pitch coupling (:mod:`orchestrator.studies.bounds_6dof`), and for
+  surge/sway the yaw-uncertainty coupling of the "ned" formulation (F_3 |e_12|);
 * an input-gain part: the true inertia M_i differs from the nominal one by the relative factor
   ``c_i = (delta_m m + delta_A A_ii + |A_ii(0) - A_ii(inf)|) / M_i`` (mass and added-mass errors,
   and the hull's radiation-memory force bounded by the zero-to-infinite-frequency added-mass
@@ -19,17 +23,17 @@ current 1 m/s). Per DOF i with nominal inertia M_i, the bound is split into
 
 Wave loads: the standard deviation of the first-order excitation over the MPM spectrum at
 encounter angles |chi| <= chi_max (the heading stays near the following-sea direction), times
-``n_sigma`` (an extreme-value factor). The excitation comes from the hydrodynamic database
-(``db.excitation``, Froude-Krylov + diffraction) when it is available, else from the closed-form
-Froude-Krylov force on the box (pressure of the undisturbed deep-water wave integrated over the
-wetted faces; :func:`froude_krylov_std`, within 3 % of the database's Froude-Krylov part) times
-``diffraction_factor``. With ``fk_twice`` (the paper's default, design.md section 4: the hull's
-hydrostatics under the wave already contain the Froude-Krylov force, and the excitation adds it
-again) the bound is n_sigma (sigma_FK + sigma_total) (triangle inequality on the std).
-Wind (Isherwood, |C_X| <= 1.21, |C_Y| <= 0.59, |C_N| <= 0.07 for this flush barge,
-physics-data.md section 1) at the relative speed V_wind + u_peak; current (OCIMF form with
-|C_Xc| <= 0.05, |C_Yc| <= 0.644, |C_Nc| <= 0.10; physics-data.md section 3) at V_current.
-No FMI imports.
+``n_sigma`` (an extreme-value factor). In surge, sway and yaw both plants receive the total
+excitation (Froude-Krylov + diffraction) exactly once: the 3-DOF hull has no block mesh, and the
+6-DOF hull's mesh buoyancy acts along the vertical only, so it carries no horizontal wave
+pressure (the environment's wave_force option removes Froude-Krylov only in heave, roll and
+pitch). The excitation comes from the hydrodynamic database (``db.excitation``) when it is
+available, else from the closed-form Froude-Krylov force on the box (pressure of the undisturbed
+deep-water wave integrated over the wetted faces; :func:`froude_krylov_std`, within 3 % of the
+database's Froude-Krylov part) times ``diffraction_factor``.
+Wind (Isherwood, |C_X| <= 1.21, |C_Y| <= 0.59, |C_N| <= 0.07 for this flush barge) at the
+relative speed V_wind + u_peak. The relative-flow hull loads are the environment's own model
+(CurrentModel) evaluated over the speeds covered. No FMI imports.
 """
 from __future__ import annotations
 
@@ -37,10 +41,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fmus.common.params import require_choice
 from fmus.common.seastate import mpm_spectrum
 from fmus.common.vessel import BEAM, DRAFT, G, LPP, RHO_AIR, RHO_WATER
 
-from fmus.controller.nominal import NominalParams
+from fmus.controller.nominal import NominalParams, ReducedOrderModel
+from fmus.environment.current import CurrentModel, CurrentParams
 
 #: low-frequency (w -> 0) added masses of the box [kg, kg, kg m^2], used if the hydrodynamic
 #: database is unavailable (physics-data.md section 3: A11(0) ~ 0.94e6 kg, A22(0) ~ 5.87e6 kg;
@@ -66,7 +72,8 @@ class UncertaintySpec:
     chi_max: float = 0.1                               #: encounter angle allowance [rad]
     n_sigma: float = 3.5                               #: extreme-value factor on the std [-]
     diffraction_factor: float = 1.8                    #: total/FK std without database [-]
-    fk_twice: bool = True                              #: FK counted twice (paper default)
+    plant: str = "6dof"                                #: the hull the controller runs on
+    wave_force: str = "total"                          #: environment's heave/roll/pitch part
     V_wind: float = 30.0; V_current: float = 1.0       # noqa: E702 - [m/s]
     delta_m: float = 0.02                              #: relative mass error [-]
     delta_A: float = 0.1                               #: relative error of A_inf [-]
@@ -75,6 +82,10 @@ class UncertaintySpec:
     nu_max: tuple = (10.0 / 3.0, 0.5, 0.02)            #: speeds covered (u, v, r) [m/s, rad/s]
     a_d: tuple = (0.21, 0.0, 0.0)                      #: trajectory accelerations [m/s^2, rad/s^2]
     e_conv: float = 1.5                                #: position error allowed for the ned coupling [m]
+
+    def __post_init__(self):
+        require_choice("plant", self.plant, ("3dof", "6dof"))
+        require_choice("wave_force", self.wave_force, ("total", "diffraction"))
 
 
 def froude_krylov_std(spec: UncertaintySpec, chi: float, n: int = 3000) -> np.ndarray:
@@ -111,20 +122,54 @@ def wave_std(spec: UncertaintySpec, chi: float) -> tuple:
     return std[0], std[1]
 
 
+def hull_flow_bound(spec: UncertaintySpec, nom: NominalParams) -> np.ndarray:
+    """max |tau_flow(psi, nu) + C_A(nu) nu| over the speeds covered (X [N], Y [N], N [N m]).
+
+    tau_flow: the relative-flow hull loads the environment applies (cross-flow drag, friction and
+    the Munk moment with A(0), fmus/environment/current.py) in the paper's current; C_A(nu) nu:
+    the added-mass Coriolis/Munk terms with A(inf) that the nominal model contains (C_hat) and
+    the hull (C_RB only, as in the paper) does not. Evaluated on a grid of 0 <= u <= u_max,
+    |v| <= v_max, |r| <= r_max and headings |psi| <= chi_max.
+    """
+    cur = CurrentModel(CurrentParams(V_current=spec.V_current))
+    rom = ReducedOrderModel(nom)
+    D = rom.D.diagonal()
+    u_m, v_m, r_m = spec.nu_max
+    worst = np.zeros(3)
+    for psi in (-spec.chi_max, 0.0, spec.chi_max):
+        for u in np.linspace(0.0, u_m, 13):
+            for v in np.linspace(-v_m, v_m, 9):
+                flow = np.asarray(cur.loads(psi, u, v))
+                for r in (-r_m, 0.0, r_m):
+                    nu = np.array([u, v, r])
+                    c_a = rom.n(nu) - D * nu - _rigid_coriolis(nom, nu)
+                    worst = np.maximum(worst, np.abs(flow + c_a))
+    return worst
+
+
+def _rigid_coriolis(nom: NominalParams, nu) -> np.ndarray:
+    """C_RB(nu) nu of the 3-DOF rigid body about o with x_G = 0: (-m v r, m u r, 0)."""
+    u, v, r = nu
+    return np.array([-nom.m * v * r, nom.m * u * r, 0.0])
+
+
 def load_bounds(spec: UncertaintySpec, nom: NominalParams) -> dict:
     """Load parts of the bound per source, in force units (X [N], Y [N], N [N m])."""
-    stds = [wave_std(spec, c) for c in np.linspace(0.0, spec.chi_max, 5)]
-    sig = np.max([(fk if spec.fk_twice else 0.0) + tot for fk, tot in stds], axis=0)
-    wave = spec.n_sigma * sig
+    chis = np.linspace(0.0, spec.chi_max, 5)
+    wave = spec.n_sigma * np.max([wave_std(spec, c)[1] for c in chis], axis=0)
     q_air = 0.5 * RHO_AIR * (spec.V_wind + spec.nu_max[0])**2
     A_L, A_T = LPP * (6.4 - DRAFT), BEAM * (6.4 - DRAFT)
     wind = q_air * np.array([1.21 * A_T, 0.59 * A_L, 0.07 * A_L * LPP])
-    q_c = 0.5 * RHO_WATER * spec.V_current**2 * LPP * DRAFT
-    current = q_c * np.array([0.05, 0.644, 0.10 * LPP])
     D = np.diag(nom.damping_matrix())
     damping = spec.delta_b * D * np.asarray(spec.nu_max)
     damping[2] += spec.delta_Iz * D[2] * spec.nu_max[2]   # yaw damping scales with the hull's Iz
-    return {"wave": wave, "wind": wind, "current": current, "damping": damping}
+    out = {"wave": wave, "wind": wind, "hull_flow": hull_flow_bound(spec, nom), "damping": damping}
+    if spec.plant == "6dof":
+        from orchestrator.studies.bounds_6dof import six_dof_loads
+        six = [six_dof_loads(spec, c, spec.wave_force) for c in (0.0, spec.chi_max)]
+        for key in ("coupling6", "tilted_restoring"):
+            out[key] = np.max([s[key] for s in six], axis=0)
+    return out
 
 
 def inertia_factors(spec: UncertaintySpec, nom: NominalParams) -> np.ndarray:

@@ -135,15 +135,21 @@ def test_wave_phase_taken_at_the_ship_position():
     assert_allclose(F2, F0, rtol=1e-8, atol=1e-6 * np.abs(F0).max())
 
 
-def test_diffraction_option_uses_the_diffraction_part():
+def test_diffraction_option_splits_per_mode():
+    """"diffraction": total excitation in X, Y, N (the mesh carries no horizontal wave pressure),
+    diffraction only in Z, K, M (where the mesh buoyancy carries the Froude-Krylov part)."""
     sea = one_component_sea()
     db = FakeDB()
     exc = WaveExcitation(sea, db, "diffraction", n_headings=72)
-    assert {part for _, part in db.calls} == {"diffraction"}
+    assert {part for _, part in db.calls} == {"total", "diffraction"}
     psi = sea.params.beta_wave - 10 * 2 * math.pi / 72
     F, _ = exc.evaluate(1.5, 0.0, 0.0, psi)
-    X = db.transfer(sea.omega, 10 * 2 * math.pi / 72, "diffraction")[0]
+    chi = 10 * 2 * math.pi / 72
+    X = db.transfer(sea.omega, chi, "total")[0]
+    X[[2, 3, 4]] = db.transfer(sea.omega, chi, "diffraction")[0][[2, 3, 4]]
     assert_allclose(F, closed_form(sea, X, 1.5, 0.0, 0.0), rtol=1e-9, atol=1e-6 * np.abs(X).max())
+    F_total, _ = WaveExcitation(sea, FakeDB(), "total", n_headings=72).evaluate(1.5, 0.0, 0.0, psi)
+    assert_allclose(F[[0, 1, 5]], F_total[[0, 1, 5]], rtol=1e-12)
 
 
 def test_head_and_following_seas_have_no_sway_roll_yaw_for_a_symmetric_database():

@@ -17,6 +17,16 @@ except Exception as exc:  # noqa: BLE001 - the data file may not be generated ye
 MIRROR = np.array([1, -1, 1, -1, 1, -1])   # xz-plane mirror: sway, roll, yaw change sign
 
 
+class OnePart:
+    """The database with every request answered by one part (the Froude-Krylov force alone)."""
+
+    def __init__(self, part):
+        self.part = part
+
+    def excitation(self, w, chi, part="total"):
+        return DB.excitation(w, chi, self.part)
+
+
 def direct_sum(sea, t, x, y, psi, part="total"):
     """Paper eq. 4 term by term, with db.excitation called at the instantaneous chi."""
     chi = sea.params.beta_wave - psi
@@ -31,7 +41,9 @@ def test_table_reproduces_the_database_at_any_heading(part):
     sea = SeaState(SeaStateParams(wave_seed=5, beta_wave=0.3))
     exc = WaveExcitation(sea, DB, part)            # 72 headings = the database's 5 deg grid
     for t, x, y, psi in [(0.0, 0.0, 0.0, 0.0), (12.5, 40.0, 3.0, 0.77), (301.0, -20.0, 90.0, -2.2)]:
-        ref = direct_sum(sea, t, x, y, psi, part)
+        ref = direct_sum(sea, t, x, y, psi, "total")
+        if part == "diffraction":   # per mode: diffraction only where the mesh carries FK
+            ref[[2, 3, 4]] = direct_sum(sea, t, x, y, psi, "diffraction")[[2, 3, 4]]
         F, _ = exc.evaluate(t, x, y, psi)
         # same linear-in-chi interpolation on the same grid: differences are round-off of a
         # 650-term sum of terms up to ~1e8 N m (a few 1e-16 relative each)
@@ -105,9 +117,9 @@ def test_beam_sea_froude_krylov_sway_of_the_box():
     assert 0.25 < w < 0.6
     k = w**2 / 9.81
     amp = 2 * 1025 * 9.81 * a * 100 * (1 - math.exp(-k * 4.8)) / k * math.sin(k * 10)
-    total, diffraction = (WaveExcitation(sea, DB, part) for part in ("total", "diffraction"))
+    froude_krylov = WaveExcitation(sea, OnePart("froude_krylov"), "total")
     for t in np.linspace(0.0, 2 * math.pi / w, 9):
-        fk = total.evaluate(t, 0.0, 0.0, 0.0)[0] - diffraction.evaluate(t, 0.0, 0.0, 0.0)[0]
+        fk = froude_krylov.evaluate(t, 0.0, 0.0, 0.0)[0]
         # BEM panels (1 m) and the database's linear interpolation between 0.05 rad/s nodes
         assert_allclose(fk[1], amp * math.cos(w * t + eps + math.pi / 2), rtol=0, atol=5e-3 * amp)
 
