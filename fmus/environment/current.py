@@ -74,6 +74,12 @@ class CurrentModel:
     def __init__(self, params: CurrentParams):
         self.params = params
 
+    def velocity_ned(self):
+        """Current velocity over ground in NED, ``(u_c^n, v_c^n)`` = V_c (cos, sin) beta_c [m/s]
+        (Fossen 2011, section 8.3); the hull's relative damping uses it (docs/hull.md)."""
+        p = self.params
+        return p.V_current * math.cos(p.beta_current), p.V_current * math.sin(p.beta_current)
+
     def loads(self, psi: float, u: float, v: float):
         """Current loads ``(X [N], Y [N], N [N m])``; ``psi`` [rad], ``u, v`` over ground [m/s].
 

@@ -3,10 +3,11 @@
 Thin pythonfmu wrapper around :class:`fmus.environment.model.EnvironmentModel` (protocol in
 :mod:`fmus.common.fmi_slave`). Inputs: the hull's ``x y psi u v r``; outputs: the total
 environmental generalized force ``X_env..N_env``, each contribution (``X_wave..N_wave``,
-``X_wind Y_wind N_wind``, ``X_current Y_current N_current``) and the wave elevation ``zeta`` at
-o, computed at time t from t and the inputs (direct feedthrough, no state). ``r`` is accepted
-for the interface but unused: the OCIMF-form current and Isherwood wind loads depend only on
-the relative velocity of o. The hydrodynamic database is loaded from the bundled
+``X_wind Y_wind N_wind``, ``X_current Y_current N_current``), the wave elevation ``zeta`` at
+o and the current velocity over ground in NED ``u_c_ned v_c_ned`` (for the hull's relative
+damping), computed at time t from t and the inputs (direct feedthrough, no state). ``r`` is
+accepted for the interface but unused: the relative-flow hull loads and the Isherwood wind loads
+depend only on the relative velocity of o. The hydrodynamic database is loaded from the bundled
 ``fmus.hull.hydrodb`` (not needed, and not loaded, when Hs = 0); if it cannot be loaded,
 initialization fails with the reason rather than running without wave excitation.
 """
@@ -83,6 +84,8 @@ class Environment(ShipSlave):
                 unit = "N m" if dof == "N" else "N"
                 self.declare(f"{dof}_{src}", "output", 0.0, f"{src} load {dof}, body axes about o [{unit}]")
         self.declare("zeta", "output", 0.0, "wave elevation at o, positive up [m]")
+        for name, comp in (("u_c_ned", "north"), ("v_c_ned", "east")):
+            self.declare(name, "output", 0.0, f"current velocity over ground, {comp} component [m/s]")
 
     def _params(self, cls):
         return cls(**{f.name: getattr(self, f.name) for f in fields(cls) if f.name in self._parameters})
@@ -104,6 +107,7 @@ class Environment(ShipSlave):
             for i, dof in _PLANAR:
                 setattr(self, f"{dof}_{src}", float(vec[i]))
         self.zeta = loads.zeta
+        self.u_c_ned, self.v_c_ned = self.model.current.velocity_ned()
 
     def advance(self, t, h):
         """Nothing to integrate: the environment has no state."""

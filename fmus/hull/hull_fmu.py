@@ -25,6 +25,9 @@ STATE_DOC = ("north position of o", "east position of o", "down position of o", 
 STATE_UNIT = ("m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 FORCE_UNIT = ("N", "N", "N", "N m", "N m", "N m")
 SOURCES = {"env": "environment force (input)", "act": "actuator force (input)"}
+#: current velocity over ground in NED (from the environment), used by relative damping
+CURRENT_INPUTS = (("u_c_ned", "current velocity over ground, north component u_c^n"),
+                  ("v_c_ned", "current velocity over ground, east component v_c^n"))
 LOGGED = {"restoring": "restoring (buoyancy + weight) force", "radiation": "radiation memory force",
           "damping": "linear damping force"}
 
@@ -47,6 +50,8 @@ def _parameters():
              ("k_yy", d.k_yy, "pitch radius of gyration about G [m]"),
              ("k_zz", d.k_zz, "yaw radius of gyration about G [m]")]
     rows += [(n, b, f"linear damping coefficient {n} [1/s]") for n, b in zip(DAMPING_NAMES, d.damping)]
+    rows += [("damping_velocity", d.damping_velocity,
+              "damping acts on: 'ground' (D nu, paper) or 'relative' (D (nu - nu_c), inputs u_c_ned v_c_ned) [-]")]
     rows += [("draft", mp.draft, "design draft, keel to calm waterline at o [m]"),
              ("block_dx", mp.block_dx, "hydrostatic block length [m]"),
              ("block_dy", mp.block_dy, "hydrostatic block width [m]"),
@@ -71,6 +76,8 @@ class Hull(ShipSlave):
         for src, doc in SOURCES.items():
             for a, u in zip(AXES, FORCE_UNIT):
                 self.declare(f"{a}_{src}", "input", 0.0, f"{doc} {a}, body axes about o [{u}]")
+        for n, doc in CURRENT_INPUTS:
+            self.declare(n, "input", 0.0, f"{doc} (damping_velocity = 'relative') [m/s]")
         for n, doc, u in zip(STATES, STATE_DOC, STATE_UNIT):
             self.declare(n, "output", 0.0, f"{doc} [{u}]")
         for src, doc in LOGGED.items():
@@ -85,7 +92,8 @@ class Hull(ShipSlave):
                                block_dz=self.block_dz, draft=self.draft)
         params = HullParams(mode=self.mode, m=self.m, x_G=self.x_G, z_G=self.z_G, k_xx=self.k_xx,
                             k_yy=self.k_yy, k_zz=self.k_zz,
-                            damping=tuple(getattr(self, n) for n in DAMPING_NAMES), T_f=self.T_f,
+                            damping=tuple(getattr(self, n) for n in DAMPING_NAMES),
+                            damping_velocity=self.damping_velocity, T_f=self.T_f,
                             n_sub=self.n_sub, method=self.method, grid_dx=self.grid_dx, mesh=mesh)
         require_nonnegative("dt_sub", self.dt_sub, "s")
         sea = SeaStateParams(Hs=self.Hs, w0=self.w0, wave_seed=self.wave_seed,
@@ -117,13 +125,17 @@ class Hull(ShipSlave):
     def advance(self, t: float, h: float):
         tau = np.array([getattr(self, f"{a}_{s}") for s in SOURCES for a in AXES]).reshape(2, 6).sum(0)
         t_start, self._t_out = self._times(t, h)
-        self.state = self.model.step(t_start, h, self.state, tau, self._n_sub(h))
+        self.state = self.model.step(t_start, h, self.state, tau, self._n_sub(h), self._current())
+
+    def _current(self) -> np.ndarray:
+        """v_c^n = (u_c_ned, v_c_ned, 0) [m/s]: the current over ground in NED."""
+        return np.array([self.u_c_ned, self.v_c_ned, 0.0])
 
     def compute_outputs(self, t: float):
         t = self._t_out if self._t_out is not None else t
         x = self.state
         for i, n in enumerate(STATES):
             setattr(self, n, float(x[i]))
-        for src, f in self.model.forces(t, x).items():
+        for src, f in self.model.forces(t, x, self._current()).items():
             for a, v in zip(AXES, f):
                 setattr(self, f"{a}_{src}", float(v))

@@ -3,12 +3,15 @@
 Equations (paper eqs 1-2, 5-11; Fossen 2011), about o in body axes::
 
     eta'  = J(eta) nu                                   (zyx Euler angles)
-    (M_RB + A_inf) nu' = tau_ext + tau_res(eta, t) - mu - D nu - C_RB(nu) nu
+    (M_RB + A_inf) nu' = tau_ext + tau_res(eta, t) - mu - D nu_d - C_RB(nu) nu
     x_r'  = A_r x_r + B_r (nu - nu_avg),   mu = C_r x_r  (radiation memory, radiation.py)
     nu_avg' = (nu - nu_avg) / T_f                        (forgetting-factor moving average)
 
 ``tau_ext = tau_env + tau_act`` (inputs), ``tau_res`` the nonlinear restoring force of the block
-mesh (hydrostatics.py). As in the paper only C_RB appears (no added-mass Coriolis C_A(nu)):
+mesh (hydrostatics.py). ``nu_d`` is what the damping acts on: ``nu`` (``damping_velocity =
+"ground"``, the paper's D nu) or ``nu_r = nu - nu_c`` ("relative", Fossen 2011 eq. 10.1) with
+``nu_c = [R(Theta)^T v_c^n; 0]`` from the current velocity over ground in NED, ``v_c^n = (u_c^n,
+v_c^n, 0)`` [m/s] (an input, held over a step like tau_ext). As in the paper only C_RB appears (no added-mass Coriolis C_A(nu)):
 docs/hull.md. State vector ``x = [eta (6), nu (6), nu_avg (6), x_r (n)]``.
 
 3-DOF mode: heave, roll, pitch and their rates are held at zero (rows 2, 3, 4 are constrained),
@@ -69,6 +72,7 @@ class HullModel:
         self.A_inf = 0.5 * (A + A.T)    # BEM asymmetry is numerical; M must be symmetric (energy)
         self.M = self.M_RB + self.A_inf
         self.D = params.damping_matrix()
+        self.relative_damping = params.damping_velocity == "relative"
         dofs = DOF3 if self.three_dof else tuple(range(6))
         self.mask = np.zeros(6)
         self.mask[list(dofs)] = 1.0
@@ -107,20 +111,31 @@ class HullModel:
             self._res_key = key
         return self._res_val
 
-    def forces(self, t: float, x: np.ndarray) -> dict:
+    def damped_velocity(self, eta: np.ndarray, nu: np.ndarray, v_c) -> np.ndarray:
+        """nu, or nu_r = nu - nu_c with nu_c = [R^T v_c^n; 0] ("relative"); v_c^n (3,) [m/s] NED."""
+        if not self.relative_damping or v_c is None:
+            return nu
+        nu_r = nu.copy()
+        nu_r[:3] -= rotation_zyx(eta[3], eta[4], eta[5]).T @ np.asarray(v_c, float)
+        return nu_r
+
+    def forces(self, t: float, x: np.ndarray, v_c=None) -> dict:
         """Logged generalized forces on the hull (6,) each: restoring, radiation (-mu), damping."""
+        nu_d = self.damped_velocity(x[:6], x[6:12], v_c)
         return {"restoring": self.restoring(t, x[:6]).copy(),
                 "radiation": -self.radiation.force(x[18:]) * self.mask,
-                "damping": -(self.D @ x[6:12]) * self.mask}
+                "damping": -(self.D @ nu_d) * self.mask}
 
     # ---- dynamics --------------------------------------------------------------------------
-    def derivatives(self, t: float, x: np.ndarray, tau_ext: np.ndarray) -> np.ndarray:
-        """x' for state ``x`` at time ``t`` [s] with external force ``tau_ext`` (6,) held."""
+    def derivatives(self, t: float, x: np.ndarray, tau_ext: np.ndarray, v_c=None) -> np.ndarray:
+        """x' for state ``x`` at time ``t`` [s] with external force ``tau_ext`` (6,) and current
+        velocity ``v_c`` (NED (3,) [m/s], used only with relative damping) held."""
         eta, nu, nu_avg, x_r = x[:6], x[6:12], x[12:18], x[18:]
         R = rotation_zyx(eta[3], eta[4], eta[5])
         T = euler_rate_matrix(eta[3], eta[4])
+        nu_d = self.damped_velocity(eta, nu, v_c)
         f = (tau_ext + self.restoring(t, eta) - self.radiation.force(x_r)
-             - self.D @ nu - coriolis_times_nu(self.M_RB, nu))
+             - self.D @ nu_d - coriolis_times_nu(self.M_RB, nu))
         dx = np.empty_like(x)
         dx[:3] = R @ nu[:3]
         dx[3:6] = T @ nu[3:]
@@ -136,14 +151,16 @@ class HullModel:
         """Sub-steps the radiation poles need at communication step ``h`` (1 if none)."""
         return _stable_sub_steps(h, self.fastest_pole)
 
-    def step(self, t: float, h: float, x: np.ndarray, tau_ext, n_sub: int | None = None):
-        """State at ``t + h`` from ``x`` at ``t`` with ``tau_ext`` held; n_sub equal sub-steps."""
+    def step(self, t: float, h: float, x: np.ndarray, tau_ext, n_sub: int | None = None, v_c=None):
+        """State at ``t + h`` from ``x`` at ``t`` with ``tau_ext`` (and the NED current velocity
+        ``v_c``, relative damping) held; n_sub equal sub-steps."""
         n = self.params.n_sub if n_sub is None else int(n_sub)
         n = max(n, self.stable_sub_steps(h))
         stepper = METHODS[self.params.method]
         tau = np.asarray(tau_ext, float)
+        vc = None if v_c is None else np.asarray(v_c, float)
         dt = h / n
-        f = lambda tt, xx: self.derivatives(tt, xx, tau)  # noqa: E731
+        f = lambda tt, xx: self.derivatives(tt, xx, tau, vc)  # noqa: E731
         for k in range(n):
             x = stepper(f, t + k * dt, x, dt)
         check_state(x)

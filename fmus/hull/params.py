@@ -11,7 +11,9 @@ Choices where the paper is silent (all documented in docs/hull.md):
   a homogeneous box would give 6.06 m and 28.9 m). Inertia about o by the parallel-axis theorem;
   no products of inertia (port-starboard symmetry, x_G = 0).
 * Linear damping D = diag(m b_u, m b_v, m b_w, I_x b_p, I_y b_q, I_z b_r) with the paper's
-  (1, 1, 3, 8, 8, 8) 1/s; I_x, I_y, I_z are the inertias about o.
+  (1, 1, 3, 8, 8, 8) 1/s; I_x, I_y, I_z are the inertias about o. ``damping_velocity`` says what
+  it acts on: "ground" (default, the paper's D nu) or "relative" (Fossen 2011, eq. 10.1: D nu_r,
+  nu_r = nu - nu_c, nu_c = [R(Theta)^T v_c^n; 0] the current velocity in body axes).
 No FMI imports.
 """
 from __future__ import annotations
@@ -31,6 +33,7 @@ Z_G_DEFAULT = vessel.DRAFT - KG_DEFAULT  #: [m] body z of G (below o)
 MODES = ("6dof", "3dof")
 DOF3 = (0, 1, 5)                         #: surge, sway, yaw: the reduced-order model's DOFs
 DAMPING_NAMES = ("b_u", "b_v", "b_w", "b_p", "b_q", "b_r")
+DAMPING_VELOCITIES = ("ground", "relative")
 
 
 @dataclass(frozen=True)
@@ -45,6 +48,7 @@ class HullParams:
     k_yy: float = 0.25 * vessel.LPP      #: pitch radius of gyration about G [m]
     k_zz: float = 0.25 * vessel.LPP      #: yaw radius of gyration about G [m]
     damping: tuple = (1.0, 1.0, 3.0, 8.0, 8.0, 8.0)   #: (b_u, ..., b_r) [1/s]
+    damping_velocity: str = "ground"     #: D acts on nu ("ground") or on nu - nu_c ("relative")
     T_f: float = 20.0                    #: time constant of the moving average of nu [s]
     n_sub: int = 1                       #: internal sub-steps per communication step [-]
     method: str = "heun"                 #: "heun" or "rk4" (convergence study: docs/hull.md)
@@ -62,6 +66,7 @@ class HullParams:
             raise ParameterError("damping", self.damping, "must have 6 entries (b_u..b_r) [1/s]")
         for name, b in zip(DAMPING_NAMES, self.damping):
             require_nonnegative(name, b, "1/s")
+        require_choice("damping_velocity", self.damping_velocity, DAMPING_VELOCITIES)
         require_positive("T_f", self.T_f, "s")
         require_int("n_sub", self.n_sub, lo=1, hi=1000)
         require_choice("method", self.method, ("rk4", "heun"))

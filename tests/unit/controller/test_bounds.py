@@ -42,15 +42,75 @@ def test_closed_form_agrees_with_database_froude_krylov():
         np.testing.assert_allclose(mine[idx], ref[idx], rtol=0.05)
 
 
+def test_wave_term_is_the_total_excitation_once():
+    """Both plants receive Froude-Krylov + diffraction once in X, Y, N: 3.5 sigma_total / M_i."""
+    from fmus.common.seastate import mpm_spectrum
+    db = pytest.importorskip("fmus.hull.hydrodb").load_database()
+    w = np.linspace(max(db.omega[0], 0.02), db.omega[-1], 1000)
+    S = mpm_spectrum(w, 5.0, 0.69)
+    sig = np.max([np.sqrt(np.trapezoid(np.abs(db.excitation(w, c)[:, [0, 1, 5]]) ** 2 * S[:, None],
+                                       w, axis=0)) for c in np.linspace(0.0, 0.1, 5)], axis=0)
+    nom = NominalParams()
+    for plant in ("3dof", "6dof"):
+        b = derive_bounds(UncertaintySpec(plant=plant), nom, (0.4, 0.5, 0.05), (2.0,) * 3, (0.1, 0.1, 0.01))
+        np.testing.assert_allclose(b["wave"], 3.5 * sig / np.diag(nom.mass_matrix()), rtol=1e-12)
+    # surge: 0.48 m/s^2 (the Froude-Krylov double count gave 0.97)
+    assert b["wave"][0] == pytest.approx(0.484, abs=0.002)
+
+
+def test_three_dof_bounds_with_the_original_reaching_rates():
+    """The review's numbers: F = (0.88, 0.56, 0.068), k_1 = 1.28 and k_1 h / Phi_1 = 0.64 for
+    eta = (0.4, 0.5, 0.05) on the 3-DOF hull (the double count gave 1.41, 0.63, 0.073; 0.93)."""
+    b = derive_bounds(UncertaintySpec(plant="3dof"), NominalParams(), (0.4, 0.5, 0.05),
+                      (2.0, 2.0, 2.0), (0.1, 0.1, 0.01))
+    for F, ref, tol in zip(b["F"], (0.88, 0.555, 0.068), (0.005, 0.01, 0.001)):
+        assert F == pytest.approx(ref, abs=tol)
+    assert (b["F"][0] + 0.4) * 0.05 / 0.1 == pytest.approx(0.64, abs=0.005)
+    assert "tilted_restoring" not in b
+
+
+def test_six_dof_adds_the_heave_pitch_terms_in_surge():
+    """Surge on the 6-DOF hull: + n^2 sigma_(B-W) sigma_theta (tilted buoyancy) + n sigma(M_15
+    theta''); both vanish-small in sway and yaw in a following sea."""
+    from orchestrator.studies.bounds_6dof import six_dof_loads
+    smc = SmcParams()
+    nom = NominalParams()
+    b3, b6 = (derive_bounds(UncertaintySpec(plant=p), nom, smc.etas, smc.lambdas, smc.Phis)
+              for p in ("3dof", "6dof"))
+    extra = six_dof_loads(UncertaintySpec(), 0.0)
+    sig = extra["sigma"]
+    assert extra["tilted_restoring"][0] == pytest.approx(3.5**2 * sig["Z_res"] * sig["theta"], rel=1e-12)
+    M1 = nom.mass_matrix()[0, 0]
+    # in the 100 s track run the surge restoring had max 0.087 m/s^2 and M_15 theta'' std 0.0033:
+    # the bound (0.11 + 0.011 m/s^2) is above both
+    assert 0.087 < b6["tilted_restoring"][0] < 0.15
+    assert 3.5 * 0.0033 * 0.9 < b6["coupling6"][0] < 0.02
+    assert extra["tilted_restoring"][0] / M1 == pytest.approx(b6["tilted_restoring"][0], rel=0.02)
+    assert np.all(b6["F"] >= b3["F"])
+    assert np.all(b6["F"][1:] - b3["F"][1:] < 0.01)
+
+
+def test_restoring_stiffness_of_the_mesh():
+    """C33 = rho g A_wp, C44 = W GM_T (5.92 m), C55 = W GM_L, GM_L = L^2/(12 T) + T/2 - KG."""
+    from orchestrator.studies.bounds_6dof import restoring_stiffness
+    from fmus.hull.params import KG_DEFAULT
+    C = restoring_stiffness()
+    W = 1025 * 100 * 20 * 4.8 * 9.81
+    GM_L = 100**2 / (12 * 4.8) + 2.4 - KG_DEFAULT
+    # the mesh quantizes the waterline in 0.04 m layers: within 1.5 %
+    np.testing.assert_allclose(np.diag(C), [1025 * 9.81 * 2000, W * 5.92, W * GM_L], rtol=0.015)
+
+
 def test_default_bounds_cover_the_derivation():
     smc = SmcParams()
-    b = derive_bounds(SPEC, NominalParams(), smc.etas, smc.lambdas, smc.Phis)
-    assert np.all(np.asarray(smc.Fs) >= b["F"]), (smc.Fs, b["F"])
-    # and not grossly above it (gains would be needlessly high): within 20 %
+    for plant in ("3dof", "6dof"):
+        b = derive_bounds(UncertaintySpec(plant=plant), NominalParams(), smc.etas, smc.lambdas, smc.Phis)
+        assert np.all(np.asarray(smc.Fs) >= b["F"]), (plant, smc.Fs, b["F"])
+        assert np.all(b["c"] < 1.0)
+    # and not grossly above the 6-DOF derivation (gains would be needlessly high): within 20 %
     assert np.all(np.asarray(smc.Fs) <= 1.2 * b["F"])
-    assert np.all(b["c"] < 1.0)
     # the wave load dominates surge (the paper's following sea)
-    assert b["wave"][0] > 0.5 * b["F"][0]
+    assert b["wave"][0] > 0.4 * b["F"][0]
 
 
 def test_discrete_boundary_layer_stable_at_the_default_step():
