@@ -1,4 +1,12 @@
-"""Current loads on the barge in OCIMF form with a public coefficient substitute.
+"""Relative-flow hull loads (OCIMF form, public coefficient substitute): the "current" loads.
+
+These are hull manoeuvring loads as much as current loads: they act on the ship's velocity
+through the water, ``(u_r, v_r) = (u, v) - nu_c``, so they are present also at ``V_current = 0``
+(cross-flow drag in a turn, the Munk moment of a drifting hull). In the paper's turning circle
+(u 4.55 m/s, v -2.5 m/s) they average N = 5.6e7 N m and Y = 1.0e6 N; D_T is 354.0 m without them,
+338.1 m with them at V_current = 0 and 341.5 m with the paper's 1 m/s (docs/model.md: the rudder
+area fitted to D_T absorbed these loads). The outputs keep the names ``X_current Y_current
+N_current`` (the paper's "current" terms, eqs 10-12).
 
 Paper (eqs 10-12, OCIMF 1994)::
 
@@ -17,6 +25,15 @@ section 3 [computed there for this barge; our sign convention]::
                                                     B/(2T) = 2.08: C_Yc90 = 0.644
     C_Nc(gamma) = -C_Nc_munk sin(gamma) cos(gamma)  Munk moment (A22(0) - A11(0)) u_r v_r:
                                                     C_Nc_munk = 4.93e6 / (0.5 rho L^2 T) = 0.20
+
+**Which added mass.** The Munk moment uses the zero-frequency added masses A(0) (database A_0:
+A22(0) - A11(0) = 4.92e6 kg), because current and manoeuvring are low-frequency motions: the
+potential-flow Munk moment of a steadily drifting body is (A22 - A11) u_r v_r with its
+low-frequency (w -> 0) added masses. The hull itself has no added-mass Coriolis term (the paper
+keeps only C_RB), so this is the hull's only Munk moment. The controller's nominal model uses
+A(inf) instead (its mass matrix is M_RB + A_inf, and C_hat follows from it), so the plant's and
+the nominal model's Munk terms differ; the difference is inside the bound F_3
+(orchestrator/studies/controller_bounds.py, "hull_flow").
 
 Written with the flow velocity relative to the ship ``(w_x, w_y) = -V_rc (cos gamma, sin gamma)``
 these are ``X = +0.5 rho L T C_Xc0 w_x |w_x|`` (drag along the relative flow),
@@ -69,7 +86,7 @@ def current_coefficients(gamma: float, p: CurrentParams):
 
 
 class CurrentModel:
-    """Current loads in body axes about o."""
+    """Relative-flow hull loads (the paper's "current" loads) in body axes about o."""
 
     def __init__(self, params: CurrentParams):
         self.params = params
@@ -81,7 +98,7 @@ class CurrentModel:
         return p.V_current * math.cos(p.beta_current), p.V_current * math.sin(p.beta_current)
 
     def loads(self, psi: float, u: float, v: float):
-        """Current loads ``(X [N], Y [N], N [N m])``; ``psi`` [rad], ``u, v`` over ground [m/s].
+        """Relative-flow loads ``(X [N], Y [N], N [N m])``; ``psi`` [rad], ``u, v`` over ground [m/s].
 
         Evaluated from the relative-flow components (identical to the coefficient form with
         ``V_rc^2 cos(gamma) |cos(gamma)| = w_x |w_x|`` etc., without round-off at gamma = pi).

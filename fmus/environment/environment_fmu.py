@@ -79,10 +79,11 @@ class Environment(ShipSlave):
         for src, label in (("env", "total environmental"), ("wave", "first-order wave")):
             for dof, unit in zip(_DOFS, _UNITS):
                 self.declare(f"{dof}_{src}", "output", 0.0, f"{label} load {dof}, body axes about o [{unit}]")
-        for src in ("wind", "current"):
+        for src, label in (("wind", "wind load"),
+                           ("current", "relative-flow hull load (current; OCIMF form)")):
             for _, dof in _PLANAR:
                 unit = "N m" if dof == "N" else "N"
-                self.declare(f"{dof}_{src}", "output", 0.0, f"{src} load {dof}, body axes about o [{unit}]")
+                self.declare(f"{dof}_{src}", "output", 0.0, f"{label} {dof}, body axes about o [{unit}]")
         self.declare("zeta", "output", 0.0, "wave elevation at o, positive up [m]")
         for name, comp in (("u_c_ned", "north"), ("v_c_ned", "east")):
             self.declare(name, "output", 0.0, f"current velocity over ground, {comp} component [m/s]")

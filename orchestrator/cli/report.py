@@ -1,23 +1,48 @@
-"""``python -m orchestrator report [--out DIR] [--reuse]``: rerun the paper's scenarios, write the report."""
+"""``python -m orchestrator report [--out DIR] [--reuse] [--no-campaign]``: rerun the paper's scenarios
+and the 32-seed campaign, write the report."""
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 from orchestrator.core.errors import SimulationFailed
-from orchestrator.studies.report import existing_metrics, run_scenarios, table, write_report
+from orchestrator.studies.report import REPO, existing_metrics, run_scenarios, table, write_report
+
+CAMPAIGN = REPO / "ssp" / "campaign_seeds.json"
 
 
 def add_arguments(parser) -> None:
     parser.add_argument("--out", default="results/report", help="output folder (default results/report)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     parser.add_argument("--reuse", action="store_true",
-                        help="do not rerun: rebuild the report from the runs already in --out")
+                        help="do not rerun: rebuild the report from the runs (and the campaign summary) "
+                             "already in --out")
+    parser.add_argument("--no-campaign", action="store_true",
+                        help="do not run ssp/campaign_seeds.json (about 2 min on 2 cores); use "
+                             "DIR/campaign_seeds/summary.csv if it exists")
+    parser.add_argument("--campaign-dir", default="results/campaign_seeds",
+                        help="where the campaign's runs go (default results/campaign_seeds); "
+                             "only its summary.csv is copied into DIR/campaign_seeds/")
+    parser.add_argument("--workers", type=int, default=2, help="Dask workers for the campaign (default 2)")
+
+
+def run_seed_campaign(out: Path, campaign_dir: Path, workers: int, quiet: bool) -> Path:
+    """Run (or resume) the 32-seed campaign and copy its summary.csv to ``out/campaign_seeds/``."""
+    from orchestrator.campaign.sweep import run_campaign
+    result = run_campaign(CAMPAIGN, out_dir=campaign_dir, workers=workers, progress=not quiet,
+                          plots=False)
+    dest = out / "campaign_seeds" / "summary.csv"
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(result.summary, dest)
+    return dest
 
 
 def main(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     metrics = existing_metrics(out) if args.reuse else run_scenarios(out, quiet=args.quiet)
+    if not (args.reuse or args.no_campaign):
+        run_seed_campaign(out, Path(args.campaign_dir), args.workers, args.quiet)
     path = write_report(out, metrics)
     print(path)
     print(table(metrics))
