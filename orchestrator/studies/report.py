@@ -70,8 +70,10 @@ ROWS: List[Row] = [
     Row("turning_circle", "circle centre drift per turn [m] (other reading of L_D)", "4.5",
         _m("turning_circle", "centre_drift_per_turn"), "{:.2f}", "within a factor 2 of 4.5 m",
         lambda v: 2.25 <= v <= 9.0,
-        "wind (30 m/s) and current (1 m/s) push the whole circle downstream; our current and wind loads "
-        "use public substitutes for the OCIMF/Isherwood data of the paper (docs/environment.md)."),
+        "the 1 m/s current pushes the circle downstream through the relative-flow hull loads (0.8 m per "
+        "turn without them, from wind alone); with the hull's damping on the velocity through the water "
+        "(damping_velocity = relative) the circle drifts with the current, 233 m per turn "
+        "(docs/model.md). Our loads use public substitutes for the paper's OCIMF/Isherwood data."),
     Row("track_3dof", "time to reach the boundary layers [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
         "<= 3 s", lambda v: v <= 3.0, "lambda_i and eta_i are not given in the paper; ours are in docs/controller.md."),
     Row("track_3dof", "time until the errors are inside 0.1 m / 0.01 rad [s]", "about 2",
@@ -237,7 +239,13 @@ def _campaign_part(out: Path, metrics: Dict[str, Dict]) -> List[str]:
             "`ssp/campaign_seeds.json` runs `ssp/track.json` with sea-state seeds 1-32 "
             "(`python -m orchestrator sweep ssp/campaign_seeds.json --workers 2`); its summary is "
             "`campaign_seeds/summary.csv`. The table above quotes seed 1 only.\n",
-            campaign_table(summary, metrics.get("track", {})), ""]
+            campaign_table(summary, metrics.get("track", {})), "", _reach_count(summary), ""]
+
+
+def _reach_count(summary: Path) -> str:
+    t = campaign_columns(summary).get("t_converge", [])
+    k = sum(1 for v in t if v <= 3.0)
+    return f"The time to reach the boundary layers is within the table's 3 s in {k} of {len(t)} seas."
 
 
 def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:

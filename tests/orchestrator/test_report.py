@@ -29,3 +29,20 @@ def test_existing_metrics_reports_missing_runs(tmp_path):
     m = existing_metrics(tmp_path)
     assert m["track"]["status"] == "missing" and m["hull"]["status"] == "ok"
     assert abs(m["hull"]["range_of_stability"] - 84.3) < 0.05   # KG is calibrated to 84.3 deg
+
+
+def test_campaign_table_median_and_90th_percentile(tmp_path):
+    """The campaign distribution beside seed 1: median and 90th percentile of the ok runs."""
+    from orchestrator.studies.report import campaign_table
+    lines = ["case_id,sea_state.wave_seed,status,t_converge,rms_phi,rms_theta"]
+    lines += [f"case_{i:03d},{i + 1},ok,{1.0 + i},0.01,0.1" for i in range(10)]   # 1.0 .. 10.0 s
+    lines += ["case_010,11,failed,,,"]
+    path = tmp_path / "summary.csv"
+    path.write_text("\n".join(lines) + "\n")
+    cells = {c[0]: c for c in _cells(campaign_table(path, {"t_converge": 2.9}))}
+    row = cells["time to reach the boundary layers [s]"]
+    # numpy's linear percentile of 1..10: median 5.5, 90th 9.1; the failed run is left out
+    assert row[1:] == ["2.90", "5.50", "9.10", "1.00 - 10.00"]
+    assert "over 10 seeds" in campaign_table(path, {}).splitlines()[0]
+    assert cells["RMS roll / RMS pitch [-]"][2] == "0.100"
+    assert cells["max abs(e_y) from 10 s on [m]"][2] == "n/a"

@@ -65,7 +65,7 @@ def test_full_turning_circle_pinned(tmp_path):
 @pytest.mark.parametrize("name", ["track_3dof", "track"])
 def test_full_tracks_pinned(tmp_path, name):
     m = _run(name, tmp_path)
-    assert_allclose(m["t_converge"], {"track_3dof": 2.90, "track": 2.95}[name], atol=0.1)
+    assert_allclose(m["t_converge"], {"track_3dof": 2.85, "track": 2.90}[name], atol=0.1)
     assert m["max_e_y_late"] <= 0.1 and m["max_e_psi_late"] <= 0.01
     # the derated engine is torque-limited in brief periods of the constant-speed leg (Fig. 10/14)
     assert_allclose(m["torque_saturated_fraction"], {"track_3dof": 0.122, "track": 0.131}[name], atol=0.01)
