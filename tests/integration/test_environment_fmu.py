@@ -41,7 +41,7 @@ def test_model_description(fmu):
     import xml.etree.ElementTree as ET
     root = ET.fromstring(zipfile.ZipFile(fmu).read("modelDescription.xml"))
     unknowns = root.findall("./ModelStructure/Outputs/Unknown")
-    assert len(unknowns) == 19
+    assert len(unknowns) == 21          # 18 loads, zeta, u_c_ned, v_c_ned (current velocity)
     assert all(u.get("dependencies") is None for u in unknowns)
 
 

@@ -78,7 +78,8 @@ def test_load_connections_become_group_connections():
                                     ("propulsion", "force_act", "hull", "force_act"),
                                     ("propulsion", "torque_act", "hull", "torque_act")])
     assert len(rest) == len(system.connections) - 12
-    assert not any(c.dst == "hull" for c in rest)
+    # into the hull only the current velocity (relative damping) stays a scalar connection
+    assert sorted(c.dst_var for c in rest if c.dst == "hull") == ["u_c_ned", "v_c_ned"]
 
 
 def _osp_vs_ssp(folder: Path, tmp_path: Path, variables, stop: float):
