@@ -3,10 +3,14 @@
 Runs ``ssp/turning_circle.json``, ``ssp/track_3dof.json`` and ``ssp/track.json`` (full length) into
 ``DIR/<scenario>/`` with their figures, computes the scenario metrics (:mod:`orchestrator.studies.scenario_metrics`)
 and writes ``DIR/report.md``: a table of our numbers beside the paper's (Khaled & Chalhoub 2010,
-section 4), each row saying whether it agrees under a stated criterion and, if not, why.
+section 4), each row saying whether it agrees under a stated criterion and, if not, why, and,
+from the summary of the 32-seed campaign (``DIR/campaign_seeds/summary.csv``, written by
+``python -m orchestrator sweep ssp/campaign_seeds.json``), the distribution of the track metrics
+over sea-state realizations beside the single-seed numbers (:func:`campaign_table`).
 """
 from __future__ import annotations
 
+import csv
 import datetime as _dt
 import os
 from dataclasses import dataclass
@@ -69,8 +73,10 @@ ROWS: List[Row] = [
     Row("turning_circle", "circle centre drift per turn [m] (other reading of L_D)", "4.5",
         _m("turning_circle", "centre_drift_per_turn"), "{:.2f}", "within a factor 2 of 4.5 m",
         lambda v: 2.25 <= v <= 9.0,
-        "wind (30 m/s) and current (1 m/s) push the whole circle downstream; our current and wind loads "
-        "use public substitutes for the OCIMF/Isherwood data of the paper (docs/environment.md)."),
+        "the 1 m/s current pushes the circle downstream through the relative-flow hull loads (0.8 m per "
+        "turn without them, from wind alone); with the hull's damping on the velocity through the water "
+        "(damping_velocity = relative) the circle drifts with the current, 233 m per turn "
+        "(docs/model.md). Our loads use public substitutes for the paper's OCIMF/Isherwood data."),
     Row("track_3dof", "time to reach the boundary layers [s]", "about 2", _m("track_3dof", "t_converge"), "{:.2f}",
         "<= 3 s", lambda v: v <= 3.0, "lambda_i and eta_i are not given in the paper; ours are in docs/controller.md."),
     Row("track_3dof", "time until the errors are inside 0.1 m / 0.01 rad [s]", "about 2",
@@ -215,10 +221,83 @@ def write_metrics(out: Path, metrics: Dict[str, Dict]) -> None:
         (out / name / "metrics.json").write_text(json.dumps(keep, indent=1, sort_keys=True) + "\n")
 
 
+#: track metrics whose campaign distribution the report shows: (key, label, format)
+CAMPAIGN_ROWS = (("t_converge", "time to reach the boundary layers [s]", "{:.2f}"),
+                 ("t_errors_inside", "time until the errors are inside 0.1 m / 0.01 rad [s]", "{:.2f}"),
+                 ("max_e_y_late", "max abs(e_y) from 10 s on [m]", "{:.3f}"),
+                 ("max_e_psi_late", "max abs(e_psi) from 10 s on [rad]", "{:.2e}"),
+                 ("torque_saturated_fraction", "fraction of time torque-limited [-]", "{:.3f}"),
+                 ("roll_pitch", "RMS roll / RMS pitch [-]", "{:.3f}"))
+
+
+#: notes printed under a scenario's figures
+NOTES = {"turning_circle": (
+    "**Roll in the turn.** In the steady turn the hull heels *inward* (towards the centre of the "
+    "turn) by about 6.8 deg (mean phi from 250 s on): the stalled rudder's lift, about 25 MN to "
+    "port at z = 2.4 m below o, heels it to starboard, and nothing opposes that moment, because "
+    "the paper's damping is diagonal about o (the sway damping force acts at o, so it has no roll "
+    "moment, where on a real hull the lateral hydrodynamic force acts below the waterline and "
+    "heels it outward). docs/model.md.")}
+
+
+def campaign_columns(summary: Path) -> Dict[str, List[float]]:
+    """Metric columns of the finished runs ("ok") of a campaign summary.csv (roll_pitch derived)."""
+    cols: Dict[str, List[float]] = {}
+    with open(summary, newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("status", "ok") != "ok":
+                continue
+            if row.get("rms_phi") and row.get("rms_theta"):
+                row["roll_pitch"] = str(float(row["rms_phi"]) / float(row["rms_theta"]))
+            for key, _, _ in CAMPAIGN_ROWS:
+                if row.get(key) not in (None, ""):
+                    cols.setdefault(key, []).append(float(row[key]))
+    return cols
+
+
+def campaign_table(summary: Path, single: Dict[str, Optional[float]]) -> str:
+    """Median, 90th percentile and range over the campaign beside the single-seed value."""
+    import numpy as np
+    cols = campaign_columns(summary)
+    n = max((len(v) for v in cols.values()), default=0)
+    lines = [f"| track: quantity | seed 1 (table above) | median over {n} seeds | 90th percentile | min - max |",
+             "|---|---|---|---|---|"]
+    one = dict(single)
+    if one.get("rms_phi") is not None and one.get("rms_theta"):
+        one["roll_pitch"] = one["rms_phi"] / one["rms_theta"]
+    for key, label, fmt in CAMPAIGN_ROWS:
+        v = np.asarray(cols.get(key, []))
+        seed1 = "n/a" if one.get(key) is None else fmt.format(one[key])
+        if not v.size:
+            lines.append(f"| {label} | {seed1} | n/a | n/a | n/a |")
+            continue
+        med, p90 = np.percentile(v, [50, 90])
+        lines.append(f"| {label} | {seed1} | {fmt.format(med)} | {fmt.format(p90)} | "
+                     f"{fmt.format(v.min())} - {fmt.format(v.max())} |")
+    return "\n".join(lines)
+
+
+def _campaign_part(out: Path, metrics: Dict[str, Dict]) -> List[str]:
+    summary = out / "campaign_seeds" / "summary.csv"
+    if not summary.exists():
+        return []
+    return ["## How representative is seed 1? The track scenario over 32 seas\n",
+            "`ssp/campaign_seeds.json` runs `ssp/track.json` with sea-state seeds 1-32 "
+            "(`python -m orchestrator sweep ssp/campaign_seeds.json --workers 2`); its summary is "
+            "`campaign_seeds/summary.csv`. The table above quotes seed 1 only.\n",
+            campaign_table(summary, metrics.get("track", {})), "", _reach_count(summary), ""]
+
+
+def _reach_count(summary: Path) -> str:
+    t = campaign_columns(summary).get("t_converge", [])
+    k = sum(1 for v in t if v <= 3.0)
+    return f"The time to reach the boundary layers is within the table's 3 s in {k} of {len(t)} seas."
+
+
 def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
     parts = [f"# Our model against Khaled & Chalhoub (2010), section 4",
              f"Generated by `python -m orchestrator report` on {_dt.date.today().isoformat()}.", "",
-             table(metrics), "", "## hull (paper Figure 5)\n",
+             table(metrics), "", *_campaign_part(out, metrics), "## hull (paper Figure 5)\n",
              f"KG = 3.427 m, GM_T = {metrics['hull']['GM_T']:.2f} m.\n", "![GZ curve](hull/gz_curve.png)\n"]
     for name in SCENARIOS:
         m = metrics.get(name, {})
@@ -226,6 +305,8 @@ def write_report(out: Path, metrics: Dict[str, Dict]) -> Path:
         if m.get("status") != "ok":
             parts.append(f"Run {m.get('status')}: {m.get('message', '')}\n")
             continue
+        if name in NOTES:
+            parts.append(NOTES[name] + "\n")
         folder = Path(m.get("folder", out / name))
         for png in sorted(folder.glob("*.png")):
             rel = Path(os.path.relpath(png, out)).as_posix()
