@@ -27,17 +27,21 @@ from typing import List, Optional
 
 from orchestrator.core.errors import BadInput, OrchestratorError
 from orchestrator.fmubuild.bundle import bundle_files, stage
+from orchestrator.fmubuild.native import PYTHONFMU_LIB, SOURCES as NATIVE_SOURCES, loader_library
 
 REPO = Path(__file__).resolve().parents[2]
 FMUS_DIR = REPO / "fmus"
 BUILD_DIR = REPO / "build" / "fmus"
+NATIVE_DIR = REPO / "build" / "native"
 HASH_ENTRY = "resources/source_hash.txt"
 #: bump when the post-processing changes, so existing builds become stale
 BUILD_FORMAT = "orchestrator-build-1"
 _HERE = Path(__file__).resolve().parent
 _BUILD_SOURCES = (_HERE / "build.py", _HERE / "mdpost.py", _HERE / "dependencies.py", _HERE / "bundle.py",
-                  _HERE / "imports.py",
+                  _HERE / "imports.py", _HERE / "native.py", *NATIVE_SOURCES,
                   _HERE.parent / "core" / "units.py")
+
+
 class BuildError(OrchestratorError):
     """pythonfmu failed to build an FMU (exit 1)."""
 
@@ -101,14 +105,20 @@ def _pythonfmu_build(script: Path, staged: Path, out: Path):
             sys.path.remove(str(script.parent))
 
 
-def _rewrite(raw: Path, out: Path, feedthrough: bool, digest: str, deps=None) -> None:
+def _rewrite(raw: Path, out: Path, built: tuple, digest: str, loader: Path) -> None:
+    """The final FMU from pythonfmu's: post-processed model description, the loader as the Linux
+    binary with pythonfmu's library beside it (:mod:`orchestrator.fmubuild.native`), source hash."""
     from orchestrator.fmubuild.mdpost import postprocess
+    feedthrough, deps = built
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
         for item in zin.infolist():
             data = zin.read(item.filename)
             if item.filename == "modelDescription.xml":
                 data = postprocess(data, feedthrough, digest, deps, out.stem)
+            elif item.filename.startswith("binaries/linux64/") and item.filename.endswith(".so"):
+                zout.writestr(f"binaries/linux64/{PYTHONFMU_LIB}", data)
+                data = loader.read_bytes()
             if item.filename != HASH_ENTRY:
                 zout.writestr(item.filename, data)
         zout.writestr(HASH_ENTRY, digest + "\n")
@@ -130,14 +140,15 @@ def build_script(script, out_dir, force: bool = False, package_dir: Path = FMUS_
     if not force and out.is_file() and stored_hash(out) == digest:
         _osp_description(out, rewrite=False)
         return out
+    loader = loader_library(NATIVE_DIR)
     with tempfile.TemporaryDirectory(prefix="orch_build_") as tmp:
         staged_script, staged = stage(script, package_dir, Path(tmp) / "src")
         raw = Path(tmp) / "raw.fmu"
         try:
-            feedthrough, deps = _pythonfmu_build(staged_script, staged, raw)
+            built = _pythonfmu_build(staged_script, staged, raw)
         except Exception as exc:  # noqa: BLE001 - pythonfmu raises anything the script raises
             raise BuildError(f"{script}: pythonfmu build failed: {type(exc).__name__}: {exc}") from exc
-        _rewrite(raw, out, feedthrough, digest, deps)
+        _rewrite(raw, out, built, digest, loader)
     _osp_description(out, rewrite=True)
     return out
 

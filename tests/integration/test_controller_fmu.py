@@ -37,11 +37,15 @@ def test_model_description(fmu):
     assert v["mode"].type == "String" and v["mode"].start == "smc"
     assert v["formulation"].type == "String" and v["formulation"].start == "ned"
     assert all(sv.description and sv.description.rstrip().endswith("]") for sv in md.modelVariables)
-    assert v["F_th_cmd"].unit == "N" and v["eta_3"].unit == "rad/s2" and v["lambda_1"].unit == "1/s"
+    assert v["F_th_cmd"].unit == "N" and v["eta_3"].unit == "rad/s^2" and v["lambda_1"].unit == "1/s"
     root = ET.fromstring(zipfile.ZipFile(fmu).read("modelDescription.xml"))
     unknowns = root.findall("./ModelStructure/Outputs/Unknown")
     assert len(unknowns) == len(OUTPUTS)
-    assert all(u.get("dependencies") is None for u in unknowns)   # direct feedthrough
+    index = {sv.get("name"): str(i) for i, sv in enumerate(root.iter("ScalarVariable"), start=1)}
+    deps = {next(n for n, i in index.items() if i == u.get("index")): set(u.get("dependencies").split())
+            for u in unknowns}                                   # measured at build time
+    assert deps["e_y"] == {index["y"]} and deps["x_d"] == set()
+    assert {index[n] for n in ("x", "u")} <= deps["F_th_cmd"]
 
 
 def test_simulate_fmu_alone_matches_in_process_core(fmu):

@@ -36,13 +36,19 @@ def test_model_description(fmu):
     assert v["wave_force"].type == "String" and v["wave_force"].start == "total"
     assert (float(v["Hs"].start), float(v["w0"].start), float(v["V_wind"].start)) == (5.0, 0.69, 30.0)
     assert all(sv.description and sv.description.rstrip().endswith("]") for sv in md.modelVariables)
-    # direct feedthrough: no output declares dependencies="" (absent = depends on every input)
+    # measured dependencies (orchestrator/fmubuild/dependencies.py): the loads follow the pose and
+    # velocity inputs at once, the current velocity over ground follows none of them
     import zipfile
     import xml.etree.ElementTree as ET
     root = ET.fromstring(zipfile.ZipFile(fmu).read("modelDescription.xml"))
     unknowns = root.findall("./ModelStructure/Outputs/Unknown")
     assert len(unknowns) == 21          # 18 loads, zeta, u_c_ned, v_c_ned (current velocity)
-    assert all(u.get("dependencies") is None for u in unknowns)
+    index = {sv.get("name"): str(i) for i, sv in enumerate(root.iter("ScalarVariable"), start=1)}
+    deps = {next(n for n, i in index.items() if i == u.get("index")): set(u.get("dependencies").split())
+            for u in unknowns}
+    assert deps["u_c_ned"] == deps["v_c_ned"] == set()
+    assert deps["X_wind"] == {index["psi"], index["u"], index["v"]}
+    assert index["x"] in deps["zeta"] and index["psi"] in deps["N_env"]
 
 
 def test_simulate_fmu_alone_with_default_inputs(fmu):

@@ -97,8 +97,8 @@ import json, sys
 sys.path.insert(0, sys.argv[2])
 from test_hull_fmu_run import run_fmu
 out = run_fmu(sys.argv[1], sys.argv[3], int(sys.argv[4]))
-import fmus
-print(json.dumps({"fmus": fmus.__file__, "out": [v.hex() for v in out.ravel().tolist()]}))
+carried = [m.__file__ for n, m in sys.modules.items() if n.startswith("fmus_") and "." not in n]
+print(json.dumps({"fmus": carried, "project": "fmus" in sys.modules, "out": [v.hex() for v in out.ravel().tolist()]}))
 """
 
 
@@ -116,6 +116,7 @@ def test_bundled_copy_reproduces_the_source_bit_for_bit(fmu_path, tmp_path):
     proc = subprocess.run([sys.executable, "-c", _SUBPROCESS, fmu_path, str(tmp_path), "6dof", "60"],
                           capture_output=True, text=True, cwd=tmp_path, timeout=300, check=True)
     res = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert "resources" in res["fmus"]                      # the bundled copy was imported
+    assert len(res["fmus"]) == 1 and "resources" in res["fmus"][0]   # the bundled copy was imported
+    assert not res["project"]                                         # and not the project's package
     got = np.array([float.fromhex(v) for v in res["out"]]).reshape(60, 12)
     assert np.array_equal(got, run_fmu(fmu_path, "6dof", 60))

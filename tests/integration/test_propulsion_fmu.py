@@ -42,7 +42,11 @@ def test_model_description(fmu):
     assert v["T_pr"].unit == "N m" and v["n_pr"].unit == "rad/s"
     root = ET.fromstring(zipfile.ZipFile(fmu).read("modelDescription.xml"))
     unknowns = root.findall("./ModelStructure/Outputs/Unknown")
-    assert all(u.get("dependencies") is None for u in unknowns)   # direct feedthrough
+    index = {sv.get("name"): str(i) for i, sv in enumerate(root.iter("ScalarVariable"), start=1)}
+    deps = {next(n for n, i in index.items() if i == u.get("index")): set(u.get("dependencies").split())
+            for u in unknowns}                                   # measured at build time
+    assert {index["F_th_cmd"], index["u"]} <= deps["X_act"] and deps["Z_act"] == set()
+    assert deps["F_sway"] == {index["F_sway_cmd"]}
 
 
 def test_simulate_fmu_alone_with_default_inputs(fmu):
