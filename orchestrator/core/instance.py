@@ -83,6 +83,13 @@ class Transfer:
         self.direct = False  # True once Real outputs are read straight into the signal buffer
         self.contiguous = self.n > 0 and np.array_equal(self.slots, np.arange(self.slots[0], self.slots[0] + self.n))
 
+    def reroute(self, i: int, slot: int, factor: float = 1.0, offset: float = 0.0) -> None:
+        """Element ``i`` of a set transfer now reads buffer ``slot`` (an event's override, or back)."""
+        self.slots[i] = slot
+        self.factor[i], self.offset[i] = factor, offset
+        self.linear = bool(np.any(self.factor != 1.0) or np.any(self.offset != 0.0))
+        self.pairs = tuple(zip(range(self.n), self.slots.tolist()))
+
     def bind(self, component) -> None:
         """Pre-bind the FMI call to the instance and buffers: ``call()`` returns the status."""
         self.call = functools.partial(self.func, component, self.vr, self.n, self.ptr)

@@ -10,6 +10,8 @@ Stepping at ``t = t0 + k*h`` (integer counter ``k``):
 * Gauss-Seidel: in plan order, each instance gets its inputs from the newest values, steps, and
   its outputs are read at once (a feedthrough FMU after a state FMU sees its ``t + h`` outputs).
 * Jacobi: every instance gets inputs read at ``t``; all step; all outputs are read.
+With signals or events (:mod:`orchestrator.core.events`) each step is preceded by the events
+due at ``t`` and the signal values at ``t``; a system without them keeps the plain step.
 A status worse than fmi2Warning, or a non-finite Real value read, raises
 :class:`~orchestrator.core.errors.SimulationFailed` naming the instance, the time and the FMU's log.
 """
@@ -43,6 +45,10 @@ class Master:
         self.buf = np.zeros(0)
         self.record_idx = np.zeros(0, dtype=np.intp)
         self.close_problems: List[str] = []
+        self.driver = None      # orchestrator.core.events.Driver when signals or events drive the run
+        self.route: Dict[Tuple[str, str], tuple] = {}   # fed input -> (Transfer, index, slot, factor, offset)
+        self.sig_slots = np.zeros(0, dtype=np.intp)
+        self.const_slot: Dict[Tuple[str, str], int] = {}
 
     # ---- set-up ------------------------------------------------------------------------------
     def __enter__(self) -> "Master":
@@ -73,7 +79,8 @@ class Master:
         self._dirs.clear()
 
     def _layout(self) -> None:
-        """Signal buffer: per instance, contiguous slots for what is read from it (per type)."""
+        """Signal buffer: per instance, contiguous slots for what is read from it (per type); then
+        one slot per fed signal column and per input an event overrides."""
         reads: Dict[str, List[str]] = {n: [] for n in self.system.components}
         for c in self.system.connections:
             if c.src_var not in reads[c.src]:
@@ -90,18 +97,45 @@ class Master:
                 self.slot.update({(name, v): s for v, s in zip(names, slots)})
                 inst.add_get(vtype, [variables[v].vr for v in names], slots)
                 k += len(names)
+        k = self._extra_slots(k)
         self.buf = np.zeros(k)
         self._zeros = np.zeros(k)
         for name, inst in self.instances.items():
             inst.bind_real_outputs(self.buf)
-            conns = [c for c in self.system.connections if c.dst == name]
-            for vtype in ("Real", "Integer", "Boolean"):
-                cs = [c for c in conns if inst.model.variables[c.dst_var].type == vtype]
-                inst.add_set(vtype, [inst.model.variables[c.dst_var].vr for c in cs],
-                             [self.slot[(c.src, c.src_var)] for c in cs],
-                             [c.factor for c in cs], [c.offset for c in cs])
+            self._add_sets(name, inst)
         self.record_idx = np.array([self.slot[iv] for iv in self.system.record], dtype=np.intp)
         self.ordered = [self.instances[n] for n in self.plan.order]
+
+    def _extra_slots(self, k: int) -> int:
+        """Slots after ``k`` for the signal columns fed and the override values; the new end."""
+        sysm = self.system
+        cols = list(dict.fromkeys((f.table, f.column) for f in sysm.feeds))
+        self._sig = {c: k + j for j, c in enumerate(cols)}
+        self.sig_slots = np.arange(k, k + len(cols), dtype=np.intp)
+        k += len(cols)
+        targets = dict.fromkeys((a.inst, a.var) for e in sysm.events for a in e.actions
+                                if a.kind == "override")
+        self.const_slot = {t: k + j for j, t in enumerate(targets)}
+        if sysm.driven:
+            from orchestrator.core.events import Driver
+            from orchestrator.core.signals import SignalSampler
+            self.sampler = SignalSampler(sysm.signals, cols, self.exp.start, self.exp.step)
+            self.driver = Driver(sysm, self)
+        return k + len(targets)
+
+    def _add_sets(self, name: str, inst: Instance) -> None:
+        """Set transfers of ``name``'s fed inputs (connections, then signals), one per type."""
+        feeds = [(c.dst_var, self.slot[(c.src, c.src_var)], c.factor, c.offset)
+                 for c in self.system.connections if c.dst == name]
+        feeds += [(f.dst_var, self._sig[(f.table, f.column)], f.factor, f.offset)
+                  for f in self.system.feeds if f.dst == name]
+        variables = inst.model.variables
+        for vtype in ("Real", "Integer", "Boolean"):
+            fs = [f for f in feeds if variables[f[0]].type == vtype]
+            inst.add_set(vtype, [variables[f[0]].vr for f in fs], [f[1] for f in fs],
+                         [f[2] for f in fs], [f[3] for f in fs])
+            for i, (var, s, fac, off) in enumerate(fs):
+                self.route[(name, var)] = (inst.sets[-1], i, s, fac, off)
 
     # ---- initialization ----------------------------------------------------------------------
     def initialize(self) -> None:
@@ -114,6 +148,8 @@ class Master:
             self._guard(inst, t0, "enterInitializationMode", inst.fmu.enterInitializationMode)
         for inst in self.instances.values():
             self._check(inst, inst.pull(self.buf), t0, "reading start values")
+        if self.driver is not None:
+            self.driver.fill_signals(0)
         for inst in self.ordered:
             self._check(inst, inst.push(self.buf), t0, "setting inputs")
             self._guard(inst, t0, "initialization", inst.fmu.exitInitializationMode)
@@ -123,6 +159,8 @@ class Master:
         self.check_finite(t0)
         self.jacobi = self.exp.algorithm == "jacobi"
         self._seq = [(i, i.fmu._functions["fmi2DoStep"], i.fmu.component) for i in self.ordered]
+        if self.driver is not None:   # plain systems keep the plain step: no per-step test at all
+            self.step = self._driven_step
 
     def _set_parameters(self, inst: Instance) -> None:
         comp = self.system.components[inst.name]
@@ -134,6 +172,10 @@ class Master:
             vals.append(value)
         for vtype, (vrs, vals) in by_type.items():
             getattr(inst.fmu, f"set{vtype}")(vrs, vals)
+
+    def event_record(self) -> List[dict]:
+        """run.json ``events``: each event with the time and step it fired (empty without events)."""
+        return self.driver.record() if self.driver is not None else []
 
     def _guard(self, inst: Instance, t: float, what: str, call) -> None:
         try:
@@ -187,6 +229,11 @@ class Master:
         if not math.isfinite(buf.dot(self._zeros)):  # 0*inf and 0*nan are nan; no overflow
             self.check_finite(t_new)
         return t_new
+
+    def _driven_step(self, k: int) -> float:
+        """Events and signals at t0 + k*h (orchestrator.core.events), then the step."""
+        self.driver.before_step(k, self.exp.start + k * self.exp.step)
+        return Master.step(self, k)
 
     def _step_fail(self, inst: Instance, t: float, what: str, status: int) -> None:
         inst.note(status)

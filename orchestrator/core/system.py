@@ -10,7 +10,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
+from orchestrator.core.events import Event
 from orchestrator.core.model import ModelInfo
+from orchestrator.core.signals import SignalFeed, SignalTable
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
 
@@ -68,6 +70,14 @@ class System:
     connections: Tuple[Connection, ...]
     record: Tuple[Tuple[str, str], ...]          # (instance, variable) recorded columns
     parameter_sets: Dict[str, Dict[str, Any]] = field(default_factory=dict)
+    signals: Dict[str, SignalTable] = field(default_factory=dict)   # table name -> table
+    feeds: Tuple[SignalFeed, ...] = ()                              # table.column -> input
+    events: Tuple[Event, ...] = ()
+
+    @property
+    def driven(self) -> bool:
+        """True when signals or events drive the run (the master then takes its driven step)."""
+        return bool(self.feeds or self.events)
 
     def with_experiment(self, **changes) -> "System":
         return replace(self, experiment=replace(self.experiment, **changes))
@@ -80,6 +90,12 @@ class System:
 
     def connected_inputs(self) -> Dict[Tuple[str, str], Connection]:
         return {(c.dst, c.dst_var): c for c in self.connections}
+
+    def fed_inputs(self) -> Dict[Tuple[str, str], str]:
+        """(instance, input) -> what feeds it (a connection's or a signal feed's label)."""
+        out = {(c.dst, c.dst_var): c.label for c in self.connections}
+        out.update({(f.dst, f.dst_var): f.label for f in self.feeds})
+        return out
 
     def columns(self) -> List[str]:
         return [f"{i}.{v}" for i, v in self.record]

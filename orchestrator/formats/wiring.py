@@ -5,7 +5,8 @@ file and the entry): parse JSON (NaN/Infinity rejected), validate against
 ``ssp/wiring.schema.json``, check the experiment, resolve each component's FMU (a built name via
 the ``resolve_name`` callable passed in, or a ``.fmu`` path relative to the wiring file; this layer
 never builds: :func:`orchestrator.session.loading.load_wiring` passes the build's ``ensure_built``), read its modelDescription, then check parameters, connections and
-record patterns against the FMU variables (:mod:`orchestrator.formats.wiring_checks`) and the connection
+record patterns against the FMU variables (:mod:`orchestrator.formats.wiring_checks`), signals and
+events (:mod:`orchestrator.formats.wiring_drive`) and the connection
 graph for algebraic loops (:mod:`orchestrator.core.graph`). Format: ssp/README.md.
 """
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable, Dict, Optional
 
@@ -21,6 +23,7 @@ from orchestrator.core.graph import plan
 from orchestrator.core.model import read_model
 from orchestrator.core.system import ALGORITHMS, Component, Experiment, System
 from orchestrator.formats import wiring_checks as checks
+from orchestrator.formats import wiring_drive as drive
 
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "ssp" / "wiring.schema.json"
 _SCHEMA: Optional[dict] = None
@@ -126,9 +129,15 @@ def system_from_dict(doc: Dict[str, Any], base: Path, where: str = "<wiring>", s
         params = checks.component_parameters(inst, spec, sets, model, where)
         components[inst] = Component(inst, spec["fmu"], model.path, model, params,
                                      tuple(spec.get("parameter_sets", ())))
-    conns = checks.connections(doc.get("connections", []), components, where)
+    tables = drive.signal_tables(doc.get("signals", {}), base, components, where)
+    items = doc.get("connections", [])
+    conns = checks.connections(items, components, where, skip_sources=tables)
+    feeds = drive.feeds(items, tables, components, conns, where)
     record = checks.record(doc.get("record"), components, where)
     system = System(doc["name"], path, sha256, exp, components, tuple(conns), tuple(record),
-                    {k: dict(v) for k, v in sets.items()})
+                    {k: dict(v) for k, v in sets.items()}, tables, tuple(feeds))
+    if doc.get("events"):
+        system = replace(system, events=tuple(drive.events(doc["events"], components, record,
+                                                           system.fed_inputs(), where)))
     plan(system, where)  # raises BadInput on an algebraic loop
     return system

@@ -59,11 +59,15 @@ def _endpoint(text: str, components: Mapping[str, Component], where: str):
 
 
 def connections(items: List[Mapping[str, Any]], components: Mapping[str, Component],
-                where: str) -> List[Connection]:
-    """Output -> input connections of equal type; each input connected at most once."""
+                where: str, skip_sources=()) -> List[Connection]:
+    """Output -> input connections of equal type; each input connected at most once. Items whose
+    ``from`` names one of ``skip_sources`` (signal tables) are left to
+    :func:`orchestrator.formats.wiring_drive.feeds`."""
     out: List[Connection] = []
     seen: Dict[Tuple[str, str], int] = {}
     for i, item in enumerate(items):
+        if item["from"].partition(".")[0] in skip_sources:
+            continue
         entry = f"{where}: connections[{i}]"
         src, sv = _endpoint(item["from"], components, f"{entry}.from")
         dst, dv = _endpoint(item["to"], components, f"{entry}.to")

@@ -140,6 +140,7 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
                     init_time_s=init, stepping_rtf=sim / (wall - init) if wall > init else None,
                     close_problems=master.close_problems,
                     finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+        info["events"] = master.event_record()   # wiring "events": each with the time it fired
         write_run_json(out / "run.json", info)
     if error is not None:
         raise error
