@@ -3,7 +3,7 @@
 Scenario metrics are those of the report, computed by
 :func:`orchestrator.studies.scenario_metrics.scenario_metrics` from the run's folder (it reads the applied
 parameters, overrides included, from run.json): turning circle when the ``controller`` is in mode
-``turning_circle``, track keeping for any other ``controller`` (6-DOF hulls add heave/roll/pitch
+``turning_circle`` or a ``turning_circle*`` system's events put the propulsion rudder over, track keeping for any other ``controller`` (6-DOF hulls add heave/roll/pitch
 statistics), none without a controller. The names a campaign may ask for are checked here against
 the scenario of the base system before any run.
 
@@ -43,8 +43,9 @@ _NEEDS = {"turning_circle": ("hull.x", "hull.y", "hull.psi"),
 def scenario(system: System) -> Optional[str]:
     """"turning_circle", "track" or None (see the module docstring)."""
     ctrl = system.components.get("controller")
-    if ctrl is None:
-        return None
+    if ctrl is None:   # the turning circle written with events (ssp/turning_circle.json)
+        rudder = any(a.inst == "propulsion" and a.var == "delta_cmd" for e in system.events for a in e.actions)
+        return "turning_circle" if rudder and system.name.startswith("turning_circle") else None
     return "turning_circle" if ctrl.parameters.get("mode") == "turning_circle" else "track"
 
 

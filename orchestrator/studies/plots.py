@@ -8,6 +8,8 @@
 * track keeping: ``surge_position.png`` (X and X_d, Figures 8/12), ``surge_velocity.png`` (u and
   u_d, Figures 9/13), ``surge_error_thrust_torque.png`` (X error, F_deliv, T_pr, torque-saturation
   periods shaded, Figures 10/14), ``sway_yaw_errors.png`` (with the boundary layers, Figures 11/15);
+* IMO zig-zag and stopping runs (manoeuvres written with events): ``zigzag.png`` or
+  ``stopping.png`` (:mod:`orchestrator.studies.imo_plots`);
 * 6-DOF runs also ``heave_pitch_roll.png`` (Figures 16-18).
 
 Other systems (a controller of the user's own, a single FMU on a test bench) get the generic figures of
@@ -24,6 +26,7 @@ from typing import Dict, List
 
 import numpy as np
 
+from orchestrator.studies.imo import manoeuvre_info
 from orchestrator.studies.metrics import turning_circle_metrics
 from orchestrator.core.results import read_csv
 
@@ -47,6 +50,9 @@ def scenario_info(out_dir) -> dict:
     info["controller"] = ctrl
     if ctrl.get("mode") == "turning_circle":
         info["kind"] = "turning_circle"
+    manoeuvre = manoeuvre_info(info["name"], info.get("run", {}).get("events"))
+    if manoeuvre is not None:          # an IMO manoeuvre written with events (studies/imo.py)
+        info["kind"], info["manoeuvre"] = manoeuvre["kind"], manoeuvre
     if params.get("hull", {}).get("mode") == "3dof":
         info["dof"] = 3
     return info
@@ -79,7 +85,7 @@ def _shade(ax, t, flag, label="torque at its limit"):
 
 
 def plot_turning_circle(d, info, out_dir: Path) -> List[Path]:
-    ctrl = info["controller"]
+    ctrl = info.get("manoeuvre") or info["controller"]
     t_turn = float(ctrl.get("t_turn", 0.0))
     delta = float(ctrl.get("delta_turn", np.radians(25.0)))
     t, x, y, psi = d["time"], d["hull.x"], d["hull.y"], d["hull.psi"]
@@ -162,6 +168,7 @@ def plot_heave_pitch_roll(d, info, out_dir: Path) -> List[Path]:
 TRACKING_COLUMNS = ("hull.x", "hull.u", "controller.x_d", "controller.u_d", "controller.e_x",
                     "controller.e_y", "controller.e_psi", "propulsion.F_deliv", "propulsion.T_pr")
 TURNING_COLUMNS = ("hull.x", "hull.y", "hull.psi")
+IMO_COLUMNS = ("hull.x", "hull.y", "hull.psi", "hull.u")
 HEAVE_COLUMNS = ("hull.z", "hull.theta", "hull.phi")
 
 
@@ -182,6 +189,9 @@ def plot_results(out_dir) -> List[Path]:
         paths += plot_turning_circle(d, info, out_dir)
     elif info["kind"] == "track" and _has(d, TRACKING_COLUMNS):
         paths += plot_tracking(d, info, out_dir)
+    elif info["kind"] in ("zigzag", "stopping") and _has(d, IMO_COLUMNS):
+        from orchestrator.studies.imo_plots import plot_stopping, plot_zigzag
+        paths += (plot_zigzag if info["kind"] == "zigzag" else plot_stopping)(d, info, out_dir)
     if paths and info["dof"] == 6 and _has(d, HEAVE_COLUMNS):
         paths += plot_heave_pitch_roll(d, info, out_dir)
     if not paths:

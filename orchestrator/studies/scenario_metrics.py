@@ -3,7 +3,10 @@
 ``scenario_metrics(out_dir)`` reads ``results.csv`` and ``run.json`` of a run and returns a flat
 dict of numbers (None where undefined):
 
-* turning circle (controller mode "turning_circle"): advance, transfer, tactical_diameter,
+* zig-zag and stopping runs (IMO manoeuvres written with events, :mod:`orchestrator.studies.imo`):
+  :func:`orchestrator.studies.imo.imo_measures`;
+* turning circle (controller mode "turning_circle", or a ``turning_circle*`` run whose events
+  put the rudder over): advance, transfer, tactical_diameter,
   DT_prime, lateral_drift, steady_diameter, plus the approach speed ``u_approach`` [m/s];
 * track keeping: t_converge = the time the controller reaches its boundary layers: the later of
   (a) the first time after which |s_2| <= Phi_2 and |s_3| <= Phi_3 hold to the end and (b) the first
@@ -19,6 +22,7 @@ from typing import Dict, Optional
 
 import numpy as np
 
+from orchestrator.studies.imo import imo_measures
 from orchestrator.studies.metrics import tracking_metrics, turning_circle_metrics
 from orchestrator.studies.plots import read_results, scenario_info
 
@@ -77,7 +81,9 @@ def scenario_metrics(out_dir) -> Dict[str, Optional[float]]:
         return {}
     info = scenario_info(out_dir)
     if info["kind"] == "turning_circle":
-        m = _turning(d, info["controller"])
+        m = _turning(d, info.get("manoeuvre") or info["controller"])
+    elif info["kind"] in ("zigzag", "stopping"):
+        m = imo_measures(d, info["manoeuvre"])
     elif "controller.e_x" in d:
         m = _tracking(d, info["controller"])
     else:

@@ -111,13 +111,16 @@ def test_short_track_agrees_with_libcosim(tmp_path, scenario):
     _assert_ship_agrees(_ship_check(scenario, tmp_path, stop=5.0), 100)
 
 
-def test_turning_circle_with_an_early_rudder_step_agrees_with_libcosim(tmp_path):
-    # the scenario's rudder step is at 100 s; moved to 1 s so that 10 s cover the start of the turn
+def test_turning_circle_with_the_rudder_over_from_the_start_agrees_with_libcosim(tmp_path):
+    # the scenario's rudder order is an event at 100 s, which SSP 1.0 cannot express (export-ssp
+    # refuses it); with the rudder at 25 deg from t = 0 (an input start value) 10 s cover a turn
     if _ship_scripts_missing():
         pytest.skip("FMU scripts not written yet")
     # all FMUs of the wiring file are built names (resolved by ensure_built), so a copy works anywhere
     doc = json.loads((REPO / "ssp" / "turning_circle.json").read_text())
-    doc["components"]["controller"]["parameters"]["t_turn"] = 1.0
+    del doc["events"]
+    doc["components"]["propulsion"]["parameters"]["delta_cmd_deg"] = 25.0
+    del doc["components"]["propulsion"]["parameters"]["delta_cmd"]
     wiring = tmp_path / "turning_circle.json"
     wiring.write_text(json.dumps(doc))
     check = crosscheck(wiring, tmp_path / "cc", stop_time=10.0, variables=SHIP_VARS)

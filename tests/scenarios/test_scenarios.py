@@ -6,6 +6,7 @@ deterministic (fixed sea seed, fixed steps), so the pinned tolerances only need 
 of floating-point summation order (e.g. another BLAS), not randomness: 0.5 % on lengths,
 0.1 s on times (two communication steps).
 """
+import json
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,17 @@ def _run(name, out, **kw):
     res = run(REPO / "ssp" / f"{name}.json", out_dir=out, **kw)
     assert res.status == "ok", res.message
     return scenario_metrics(out)
+
+
+def _run_changed(name, out, change, **kw):
+    """Run a copy of ssp/<name>.json changed by ``change(doc)`` (its FMUs are built names)."""
+    doc = json.loads((REPO / "ssp" / f"{name}.json").read_text())
+    change(doc)
+    path = out / f"{name}.json"
+    path.write_text(json.dumps(doc))
+    res = run(path, out_dir=out / "run", **kw)
+    assert res.status == "ok", res.message
+    return scenario_metrics(out / "run")
 
 
 def test_track_3dof_short_converges_and_tracks(tmp_path):
@@ -44,7 +56,7 @@ def test_track_6dof_short_converges_with_roll_below_pitch(tmp_path):
 def test_turning_circle_short(tmp_path):
     # rudder put over at 5 s instead of 100 s (the approach speed settles within a few seconds:
     # surge time constant (m + A11) / (m b_u) = 1.04 s); 140 s covers the 180 deg heading change
-    m = _run("turning_circle", tmp_path, stop_time=140.0, overrides={"controller.t_turn": 5.0})
+    m = _run_changed("turning_circle", tmp_path, lambda d: d["events"][0].update(at=5.0), stop_time=140.0)
     # paper: D_T = 340.6 m, D_T' = 2.43. This short run meets the waves at another phase than the
     # full one (341.5 m): 342.9 m; pinned at 0.5 %
     assert_allclose(m["tactical_diameter"], 342.9, rtol=5e-3)
