@@ -7,11 +7,14 @@ inline parameter sets. With ``--osp`` it also holds ``OspSystemStructure.xml`` a
 ``OUT`` ending in ``.ssp`` gives a zip; any other ``OUT`` is written as an unpacked folder (which
 libcosim, Ecos and ``python -m orchestrator run`` read as well). FMUs are built first if missing
 or stale (by the wiring loader). Run it back with ``python -m orchestrator run OUT.ssp``.
+Signals constant in time become input start values; a system with events or time-varying
+signals is refused (:func:`ssp_expressible`).
 """
 from __future__ import annotations
 
 import os
 import zipfile
+from dataclasses import replace
 from pathlib import Path
 from typing import Dict, Union
 
@@ -39,8 +42,33 @@ def fmu_sources(system: System) -> Dict[str, str]:
     return out
 
 
+def ssp_expressible(system: System) -> System:
+    """``system`` as SSP 1.0 can express it: a signal column constant in time becomes the start
+    value of the input it feeds (``factor * value + offset``). Events and time-varying signals
+    cannot be expressed (SSP 1.0 has neither events nor time tables): BadInput, one line, rather
+    than an archive that runs differently."""
+    where = f"{system.path or system.name}"
+    if system.events:
+        names = ", ".join(e.name for e in system.events)
+        raise BadInput(f"{where}: events ({names}): SSP 1.0 has no events; export-ssp refuses a system "
+                       "with events (run it with python -m orchestrator run)")
+    comps = dict(system.components)
+    for f in system.feeds:
+        table = system.signals[f.table]
+        if not table.is_constant(f.column):
+            raise BadInput(f"{where}: signal {f.table}.{f.column} (-> {f.dst}.{f.dst_var}) varies in time; "
+                           "SSP 1.0 has no time tables, so export-ssp cannot express it")
+        value = f.factor * table.columns[f.column][0] + f.offset
+        vtype = comps[f.dst].model.variables[f.dst_var].type
+        typed = {"Real": float, "Integer": lambda v: int(round(v)), "Boolean": bool}[vtype](value)
+        comps[f.dst] = replace(comps[f.dst], parameters={**comps[f.dst].parameters, f.dst_var: typed})
+    return replace(system, components=comps, signals={}, feeds=())
+
+
 def archive_members(system: System, ssv: bool = False, osp: bool = False) -> Dict[str, Union[bytes, Path]]:
-    """Archive path -> bytes (generated files) or Path (files copied as they are)."""
+    """Archive path -> bytes (generated files) or Path (files copied as they are); signals and
+    events as :func:`ssp_expressible` allows."""
+    system = ssp_expressible(system)
     sources = fmu_sources(system)
     root, ssv_files = build_ssd(system, sources, ssv=ssv)
     members: Dict[str, Union[bytes, Path]] = {SSD_NAME: to_bytes(root), **ssv_files}
