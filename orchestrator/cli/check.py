@@ -14,7 +14,8 @@ def main(args) -> int:
     pl = plan(system)
     exp = system.experiment
     print(f"{args.wiring}: ok: {len(system.components)} components, {len(system.connections)} "
-          f"connections, {len(system.record)} recorded columns; {exp.algorithm}, "
+          f"connections, {len(system.feeds)} signal feeds, {len(system.events)} events, "
+          f"{len(system.record)} recorded columns; {exp.algorithm}, "
           f"{exp.start:g}..{exp.stop:g} s step {exp.step:g} s; order {' -> '.join(pl.order)}")
     for w in pl.warnings:
         print(f"warning: {w}")

@@ -30,11 +30,17 @@ def register(fn: Callable[[], List[Row]]) -> Callable[[], List[Row]]:
     return fn
 
 
-def _system(fmu: Path, algorithm: str, n: int, h: float):
+def _system(fmu: Path, algorithm: str, n: int, h: float, driven: bool = False):
+    """The ring of two unit delays; ``driven``: t1.u fed by a signal instead of t2.y, and one
+    event whose condition is checked every step and never holds (the same FMI calls per step)."""
     from orchestrator.formats.wiring import system_from_dict
     doc = {"name": "bench", "experiment": {"start": 0.0, "stop": n * h, "step": h, "algorithm": algorithm},
            "components": {"t1": {"fmu": str(fmu), "parameters": {"y0": 1.0}}, "t2": {"fmu": str(fmu)}},
            "connections": [{"from": "t1.y", "to": "t2.u"}, {"from": "t2.y", "to": "t1.u"}]}
+    if driven:
+        doc["signals"] = {"s": {"table": {"time": [0.0, n * h], "u": [1.0, 2.0]}}}
+        doc["connections"][1] = {"from": "s.u", "to": "t1.u"}
+        doc["events"] = [{"name": "never", "when": "t2.y >= 1e300", "override": {"t2.u": 0.0}}]
     return system_from_dict(doc, fmu.parent, "bench")
 
 
@@ -103,18 +109,20 @@ def master_benchmarks(n: int = 20000, repeats: int = 5) -> List[Row]:
         fmu = build_script(REPO / "tests" / "fixtures" / "trivial_fmu.py", Path(tmp))
         total = 4 * repeats * n + 10
         with Master(_system(fmu, "gauss-seidel", total, 1e-3)) as gs, \
-                Master(_system(fmu, "jacobi", total, 1e-3)) as jac:
-            gs.initialize()
-            jac.initialize()
-            c_gs, c_jac = {"k": 0}, {"k": 0}
+                Master(_system(fmu, "jacobi", total, 1e-3)) as jac, \
+                Master(_system(fmu, "gauss-seidel", total, 1e-3, driven=True)) as drv:
+            for m in (gs, jac, drv):
+                m.initialize()
+            c_gs, c_jac, c_drv = {"k": 0}, {"k": 0}, {"k": 0}
             loops = [_master_loop(gs, c_gs), _master_loop(jac, c_jac), _bare_loop(gs, c_gs),
-                     _fmpy_loop(gs, c_gs)]
+                     _fmpy_loop(gs, c_gs), _master_loop(drv, c_drv)]
             t = _interleaved(loops, n, repeats)
     return [("master step, 2 trivial FMUs (gauss-seidel)", t[0], "us/step"),
             ("master step, 2 trivial FMUs (jacobi)", t[1], "us/step"),
             ("bare FMI calls of one step (2 x set+doStep+get, raw ctypes)", t[2], "us/step"),
             ("hand-written fmpy loop (setReal/doStep/getReal)", t[3], "us/step"),
-            ("master overhead over the bare calls (gauss-seidel)", t[0] - t[2], "us/step")]
+            ("master overhead over the bare calls (gauss-seidel)", t[0] - t[2], "us/step"),
+            ("master step with a signal feed and a pending event (gauss-seidel)", t[4], "us/step")]
 
 
 def _modules() -> List[str]:

@@ -10,6 +10,7 @@ def test_master_benchmark_rows():
     labels = [r[0] for r in rows]
     assert any("gauss-seidel" in l for l in labels) and any("jacobi" in l for l in labels)
     assert any(l.startswith("bare FMI calls") for l in labels)
+    assert any("signal feed and a pending event" in l for l in labels)
     assert all(math.isfinite(v) and u == "us/step" for _, v, u in rows)
     assert all(v > 0 for l, v, _ in rows if "overhead" not in l)
 
