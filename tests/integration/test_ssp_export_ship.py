@@ -14,8 +14,11 @@ from orchestrator.session.loading import load_wiring
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = Path(__import__("fmpy").__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
-SCENARIOS = sorted(p.name for p in (REPO / "ssp").glob("*.json")
-                   if p.name != "wiring.schema.json" and "components" in json.loads(p.read_text()))
+_WIRING = {p.name: json.loads(p.read_text()) for p in (REPO / "ssp").glob("*.json")
+           if p.name != "wiring.schema.json" and "components" in json.loads(p.read_text())}
+#: what SSP 1.0 can express; files with events or time tables are refused (test at the end)
+SCENARIOS = sorted(n for n, d in _WIRING.items() if not d.get("events") and not d.get("signals"))
+DRIVEN = sorted(set(_WIRING) - set(SCENARIOS))
 SEA_STATE = ("Hs", "w0", "wave_seed", "n_waves", "dw", "beta_wave")
 
 
@@ -91,3 +94,14 @@ def test_connections_between_different_unit_spellings_suppress_unit_conversion(e
         ua = system.components[c.src].model.variables[c.src_var].unit
         ub = system.components[c.dst].model.variables[c.dst_var].unit
         assert el.get("suppressUnitConversion") == (None if ua == ub else "true"), c.label
+
+
+@pytest.mark.parametrize("name", DRIVEN)
+def test_wiring_files_with_events_or_time_tables_are_refused_with_one_line(name, tmp_path):
+    from orchestrator.core.errors import BadInput
+    with pytest.raises(BadInput) as exc:
+        export_ssp(load_wiring(REPO / "ssp" / name), tmp_path / "x.ssp")
+    text = str(exc.value)
+    assert "\n" not in text and ("SSP 1.0 has no events" in text or "varies in time" in text), text
+    assert not (tmp_path / "x.ssp").exists()
+

@@ -13,10 +13,18 @@ SHIPPED = sorted(p for p in SSP.glob("*.json")             # wiring files, not s
                  if '"components"' in p.read_text() and not p.name.endswith("schema.json"))
 
 
+#: the components of each shipped system: the IMO manoeuvres need no controller (signals/events)
+COMPONENTS = {"track.json": "hull environment propulsion controller",
+              "track_3dof.json": "hull environment propulsion controller",
+              "turning_circle.json": "hull environment propulsion",
+              "zigzag_10_10.json": "hull propulsion", "zigzag_20_20.json": "hull propulsion",
+              "stopping.json": "hull propulsion", "propulsion_alone.json": "propulsion"}
+
+
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.name for p in SHIPPED])
 def test_shipped_wiring_is_valid(path):
     s = load_wiring(path)
-    assert set(s.components) == {"hull", "environment", "propulsion", "controller"}
+    assert set(s.components) == set(COMPONENTS[path.name].split())
     assert s.record and all(c.path.is_file() for c in s.components.values())
 
 
