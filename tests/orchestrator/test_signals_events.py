@@ -63,8 +63,10 @@ def test_inline_and_csv_signals_feed_inputs_sampled_at_each_communication_point(
     assert_allclose(d["b.y"][1:], hand, rtol=1e-12, atol=1e-15)
 
 
-def test_time_event_sets_an_unfed_input_at_the_expected_point(bench, tmp_path):
-    path = bench(events=[{"name": "kick", "at": 0.25, "set": {"a.u": 3.0}}])
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_time_event_sets_an_unfed_input_at_the_expected_point(bench, tmp_path, algorithm):
+    path = bench(events=[{"name": "kick", "at": 0.25, "set": {"a.u": 3.0}}],
+                 experiment={"start": 0.0, "stop": 1.0, "step": 0.1, "algorithm": algorithm})
     d, info = _run(path, tmp_path)
     # fires at the first point at or after 0.25 s: t = 0.3 (step 3); y shows it from t = 0.4
     assert_allclose(d["a.y"], [0, 0, 0, 0, 3, 3, 3, 3, 3, 3, 3], rtol=0)
