@@ -177,6 +177,7 @@ def _execute(system: System, out: Path, info: Dict[str, Any], decimate: int, qui
                     close_problems=master.close_problems,
                     warnings=info["warnings"] + master.fmu_warnings(),
                     finished_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+        info["events"] = master.event_record()   # wiring "events": each with the time it fired
         write_run_json(out / "run.json", info)
     if error is not None:
         raise error
