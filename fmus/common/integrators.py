@@ -1,4 +1,4 @@
-"""Fixed-step explicit integrators, separate from the models (design.md section 2).
+"""Fixed-step explicit integrators, separate from the models.
 
 A model provides ``derivatives(t, x) -> x_dot`` (inputs bound by the caller and held
 constant over the step). Time inside a step is ``t + c_i h``; callers compute ``t`` as

@@ -1,4 +1,4 @@
-"""Euler-angle kinematics, zyx convention (Fossen 2011, ch. 2; design.md section 3).
+"""Euler-angle kinematics, zyx convention (Fossen 2011, ch. 2; docs/interfaces.md).
 
 ``eta = (x, y, z, phi, theta, psi)`` in NED, ``nu = (u, v, w, p, q, r)`` in body axes; the
 rotation ``R = Rz(psi) Ry(theta) Rx(phi)`` maps body vectors to NED, ``eta' = J(eta) nu``.

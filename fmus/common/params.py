@@ -6,7 +6,7 @@ allowed range, so the FMU wrappers can pass the message straight to the FMI logg
 
     ParameterError: Hs = -1.0 is out of range: must be >= 0 [m]
 
-No FMI imports here (design.md section 2).
+No FMI imports here (docs/interfaces.md "Source layout and shared pieces").
 """
 from __future__ import annotations
 

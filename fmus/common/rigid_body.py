@@ -1,6 +1,6 @@
 """Rigid-body mass and Coriolis matrices about the body origin o (paper eqs 1-2; Fossen 2011 eq. 3.44).
 
-``M_RB nu' + C_RB(nu) nu = tau`` reproduces the six scalar equations of design.md section 4
+``M_RB nu' + C_RB(nu) nu = tau`` reproduces the six scalar equations of paper eqs 1-2
 for a body with mass ``m`` [kg], centre of gravity ``r_G = (x_G, y_G, z_G)`` [m] in body axes
 and inertia tensor ``I_o`` [kg m^2] about o. ``C_RB`` is the velocity-independent
 parametrization of Fossen (2011) Thm 3.2, skew-symmetric so that ``nu . C_RB(nu) nu = 0``.

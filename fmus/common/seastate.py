@@ -1,7 +1,6 @@
 """Long-crested irregular sea shared by the hull and the environment (paper eqs 3-4).
 
-Modified Pierson-Moskowitz spectrum (paper eq. 4; design.md section 4; data/physics-data.md
-section 5)::
+Modified Pierson-Moskowitz spectrum (paper eq. 4; docs/environment.md "Waves")::
 
     S(w) = A_S / w^5 * exp(-B_S / w^4),  A_S = (5/16) Hs^2 w0^4,  B_S = (5/4) w0^4
 
@@ -25,7 +24,7 @@ import numpy as np
 
 from fmus.common.params import require_int, require_nonnegative, require_positive, require_finite
 
-G = 9.81  #: gravitational acceleration [m/s^2] (design.md section 4)
+G = 9.81  #: gravitational acceleration [m/s^2] (as fmus.common.vessel.G)
 
 
 @dataclass(frozen=True)

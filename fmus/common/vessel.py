@@ -1,4 +1,4 @@
-"""Physical constants and the barge's main data shared by every component (design.md section 4).
+"""Physical constants and the barge's main data shared by every component (docs/model.md).
 
 Body frame: origin o at the centre of flotation (amidships, on the centreline, at the calm
 waterline), x forward, y starboard, z down. The keel is at z = +T, the deck at z = T - D_HULL.

@@ -1,4 +1,4 @@
-"""Allocation of the controller's generalized force to the actuators (design.md section 5).
+"""Allocation of the controller's generalized force to the actuators (docs/controller.md section 6).
 
 The sliding-mode law computes ``tau_c = (X_c, Y_c, N_c)`` [N, N, N m] in body axes about o.
 The barge is fully actuated by the propeller (surge), a bow side thruster at x = X_THRUSTER

@@ -1,4 +1,4 @@
-"""The controller as one object: mode dispatch, controller state, all outputs (design.md section 5).
+"""The controller as one object: mode dispatch, controller state, all outputs (docs/controller.md).
 
 ``ControllerCore`` bundles the validated parameters (:class:`ControllerParams`), the nominal
 reduced-order model, the desired trajectory and the controller state: the integrals of the

@@ -1,4 +1,4 @@
-"""Nominal reduced-order (surge, sway, yaw) model used by the controller (paper eq. 20; design.md section 5).
+"""Nominal reduced-order (surge, sway, yaw) model used by the controller (paper eq. 20; docs/controller.md).
 
 All heave, roll and pitch terms of paper eqs 1-2 are dropped; with x_G = y_G = 0 (the barge)
 the nominal plant is, in body axes about o (Fossen 2011, ch. 7, the 3-DOF manoeuvring model)::

@@ -1,4 +1,4 @@
-"""Desired track-keeping trajectory of the controller (paper section 4, Figures 8-9; design.md section 5).
+"""Desired track-keeping trajectory of the controller (paper section 4, Figures 8-9; docs/controller.md s. 5).
 
 A straight line through ``(X_start, y_line)`` in the NED plane with direction ``psi_line`` [rad]
 (paper: the line Y = 10 m parallel to X, psi_d = 0). Along it the desired along-track distance

@@ -16,8 +16,8 @@ Paper (eqs 10-12, OCIMF 1994)::
 
 with ``V_rc`` the speed of the current relative to the ship and ``gamma`` the relative bearing
 the relative flow comes from (:mod:`fmus.environment.flow`: 0 = head current, +pi/2 from
-starboard). OCIMF's VLCC tables are not public; the substitute of data/physics-data.md
-section 3 [computed there for this barge; our sign convention]::
+starboard). OCIMF's VLCC tables are not public; the substitute of docs/environment.md
+"Relative-flow hull loads" [computed for this barge; our sign convention]::
 
     C_Xc(gamma) = -C_Xc0  cos(gamma) |cos(gamma)|   friction only, ITTC-57 C_f at 1 m/s:
                                                     C_Xc0 = C_f S_wet / (L T) = 0.014

@@ -1,7 +1,7 @@
 """Isherwood (1972) wind-load regression coefficients C_X, C_Y, C_N (table of 10-degree rows).
 
-Source of the numbers: Fossen's MSS toolbox, ``LIBRARY/environment/isherwood72.m`` (as copied
-in data/physics-data.md section 1), which cites R. M. Isherwood (1972), "Wind Resistance of
+Source of the numbers: Fossen's MSS toolbox, ``LIBRARY/environment/isherwood72.m``, which
+cites R. M. Isherwood (1972), "Wind Resistance of
 Merchant Ships", RINA Trans. 115, 327-338 (the paper's "Isherwood (1973)"). With the ship's
 wind geometry (L_oa, B, A_L, A_T, A_SS, S, C, M)::
 

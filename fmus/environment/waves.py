@@ -1,4 +1,4 @@
-"""First-order wave excitation of the long-crested sea (paper eq. 4, design.md "Wave excitation").
+"""First-order wave excitation of the long-crested sea (paper eq. 4; docs/environment.md "Waves").
 
 For the realization of :class:`fmus.common.seastate.SeaState` (amplitudes A_i, frequencies w_i,
 phases eps_i, wave numbers k_i, direction beta)::

@@ -1,4 +1,4 @@
-"""Wind loads on the barge from Isherwood's (1972) coefficients (design.md section 4 "Wind").
+"""Wind loads on the barge from Isherwood's (1972) coefficients (docs/environment.md "Wind").
 
 Paper (after Isherwood 1973, Fossen 1994, OCIMF 1994)::
 
@@ -19,7 +19,7 @@ round, gamma_MSS = -gamma_r, and multiplies by sgn(gamma_MSS): the same loads.) 
 vertical axis through o (amidships), as in the paper. ``V_wind`` is the wind speed at 10 m
 (no height profile applied) and ``beta_wind`` the direction it blows towards, like beta_wave.
 
-Barge inputs (data/physics-data.md section 1, our choice; no superstructure data in the paper):
+Barge inputs (our choice, docs/environment.md "Wind"; no superstructure data in the paper):
 freeboard 1.6 m, A_L = 160 m^2, A_T = 32 m^2, A_SS = 0, S = 103.2 m, C = 50 m, M = 0,
 L_oa = 100 m, B = 20 m. A flush barge lies outside Isherwood's merchant-ship regression set:
 the coefficients are an extrapolation. rho_air = 1.225 kg/m^3 (fmus.common.vessel; MSS: 1.224).

@@ -1,4 +1,4 @@
-"""Block mesh of the box hull and its degree of submergence (paper eq. 9; design.md section 4).
+"""Block mesh of the box hull and its degree of submergence (paper eq. 9; docs/hull.md section 3).
 
 The hull volume x in [-L/2, L/2], y in [-B/2, B/2], z in [T - D, T] (body axes at o, z down; keel
 at z = +T = 4.8 m, deck at z = T - D = -1.6 m) is cut into ``nx * ny * nz`` blocks of

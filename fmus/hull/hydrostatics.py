@@ -1,4 +1,4 @@
-"""Fast nonlinear restoring force: the block mesh summed per column in closed form (design.md s. 4).
+"""Fast nonlinear restoring force: the block mesh summed per column in closed form (docs/hull.md s. 3).
 
 The paper's sum (eq. 9, ``blockmesh.submerged_direct``) costs 32000 blocks x 650 components per
 evaluation. Two exact-or-nearly-exact shortcuts make it ~1000x cheaper (accuracy: docs/hull.md,

@@ -1,4 +1,4 @@
-"""The hull: 6-DOF rigid body in the Cummins form with a 3-DOF reduced-order mode (design.md s. 4).
+"""The hull: 6-DOF rigid body in the Cummins form with a 3-DOF reduced-order mode (docs/hull.md).
 
 Equations (paper eqs 1-2, 5-11; Fossen 2011), about o in body axes::
 

@@ -1,4 +1,4 @@
-"""Hull parameters and mass properties (design.md section 4; docs/hull.md "Mass properties").
+"""Hull parameters and mass properties (docs/hull.md "Mass properties").
 
 Choices where the paper is silent (all documented in docs/hull.md):
 

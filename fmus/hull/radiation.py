@@ -1,4 +1,4 @@
-"""Radiation memory as one stacked linear state (paper eqs 5-8; design.md section 4).
+"""Radiation memory as one stacked linear state (paper eqs 5-8; docs/hull.md section 4).
 
 Each retardation entry K_kl(t) is a state-space model ``x' = A x + B dnu_l``, ``mu_kl = C x``
 (``fmus.hull.hydrodb`` RadiationModel, continuous time, no feedthrough). All entries are stacked

@@ -1,7 +1,7 @@
 """Four-quadrant open-water data of the Wageningen B4-70 propeller, P/D = 1.0 (paper eq 16).
 
 The thrust and torque coefficients are the 21-term Fourier series in the hydrodynamic pitch
-angle beta (physics-data.md section 2.2; coefficients from NTNU-MCS/MarPowSim
+angle beta (docs/propulsion.md section 1; coefficients from NTNU-MCS/MarPowSim
 ``thrusterInit.m``, after Smogeli 2006, originally Roddy, Hess & Faller 2006 / van Lammeren 1969):
 
     C_T*(beta) = sum_k A_T(k) cos(k beta) + B_T(k) sin(k beta),   k = 0..20
@@ -23,7 +23,7 @@ import cmath
 
 import numpy as np
 
-# k, A_T, B_T, A_Q, B_Q   (physics-data.md section 2.2)
+# k, A_T, B_T, A_Q, B_Q   (MarPowSim thrusterInit.m, B4-70, P/D = 1.0)
 _TABLE = np.array([
     [0, 2.5350E-02, 0.0000E+00, 2.4645E-03, 0.0000E+00],
     [1, 1.7820E-01, -7.4777E-01, 2.6718E-02, -1.1081E-01],
@@ -102,7 +102,8 @@ def ct_cq_array(beta) -> tuple[np.ndarray, np.ndarray]:
 def kt_kq_from_star(ct_star: float, cq_star: float, J: float) -> tuple[float, float]:
     """First-quadrant K_T, K_Q [-] from C_T*, C_Q* at advance ratio J = V_a/(n D), n in rev/s.
 
-    C_T* = 8 K_T / (pi (J^2 + 0.7^2 pi^2)) (physics-data.md section 2.1), same for C_Q*.
+    C_T* = 8 K_T / (pi (J^2 + 0.7^2 pi^2)), same for C_Q*: from C_T* = T / (0.5 rho V_r^2 (pi/4) D^2),
+    K_T = T / (rho n^2 D^4) and V_r^2 = V_a^2 + (0.7 pi n D)^2 = (J^2 + 0.7^2 pi^2) n^2 D^2.
     """
     f = np.pi * (J * J + 0.49 * np.pi ** 2) / 8.0
     return ct_star * f, cq_star * f

@@ -6,8 +6,9 @@
     beta = atan2(V_pr, 0.7 n_pr D / 2)                                                (eq 16)
 
 n_pr is the shaft angular velocity [rad/s]; 0.7 n_pr D/2 = 0.7 pi n D (n in rev/s), so this is
-the same beta as physics-data.md 2.1. Internally the tangential speed w = 0.35 D n_pr [m/s] is
-used. C_T*, C_Q* come from :mod:`fmus.propulsion.fourquadrant`.
+the hydrodynamic pitch angle beta = atan(V_a / (0.7 pi n D)) of the Wageningen four-quadrant data
+(Kuiper 1992). Internally the tangential speed w = 0.35 D n_pr [m/s] is used.
+C_T*, C_Q* come from :mod:`fmus.propulsion.fourquadrant`.
 
 Limit logic (paper p. 806, "the present formulation has some provision..."):
 

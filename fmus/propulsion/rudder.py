@@ -1,4 +1,4 @@
-"""Rudder lift and drag behind the propeller (paper eqs 17-19; physics-data.md section 4).
+"""Rudder lift and drag behind the propeller (paper eqs 17-19; docs/propulsion.md section 2).
 
     f_L = 0.5 C_L rho V_rud^2 A_rud,   f_D = 0.5 C_D rho V_rud^2 A_rud            (eq 17)
     V_rud^2 = V_pr^2 + 2 F_deliv / (rho A_disk),  A_disk = pi D^2 / 4             (eq 18)

@@ -1,4 +1,4 @@
-"""Bow tunnel (side) thruster: a saturated sway force at a fixed point (design.md section 4).
+"""Bow tunnel (side) thruster: a saturated sway force at a fixed point (docs/propulsion.md s. 3).
 
     F_sway = clip(F_sway_cmd, -F_sway_max, F_sway_max)   along body +y at (x_t, 0, z_t)
 

@@ -1,4 +1,7 @@
-"""``python -m orchestrator build [--force]``: build every ``fmus/<name>/<name>_fmu.py``."""
+"""``python -m orchestrator build [--force] [--standalone [--out DIR]] [NAME...]``: build every
+``fmus/<name>/<name>_fmu.py`` (plain FMUs, for Python hosts); ``--standalone`` also writes copies
+that carry their own CPython and numpy (:mod:`orchestrator.fmubuild.standalone`, default
+``build/standalone/``)."""
 from __future__ import annotations
 
 import sys
@@ -8,6 +11,9 @@ from orchestrator.fmubuild.build import available, ensure_built
 
 def add_arguments(parser) -> None:
     parser.add_argument("--force", action="store_true", help="rebuild even if up to date")
+    parser.add_argument("--standalone", action="store_true",
+                        help="also write standalone FMUs (bundled CPython + numpy, Linux x86-64)")
+    parser.add_argument("--out", metavar="DIR", help="folder of the standalone FMUs (default build/standalone)")
     parser.add_argument("names", nargs="*", help="FMU names (default: all under fmus/)")
 
 
@@ -15,7 +21,21 @@ def main(args) -> int:
     names = args.names or available()
     if not names:
         print("no FMU scripts found (fmus/<name>/<name>_fmu.py)", file=sys.stderr)
+    if getattr(args, "standalone", False):
+        return _standalone(names, args)
+    if getattr(args, "out", None):
+        print("build: --out applies to --standalone only", file=sys.stderr)
+        return 2
     for name in names:
         path = ensure_built(name, force=args.force)
         print(f"{name}: {path}")
+    return 0
+
+
+def _standalone(names, args) -> int:
+    from orchestrator.fmubuild.standalone import STANDALONE_DIR, build_standalone, check_toolchain
+    check_toolchain()
+    for name in names:
+        path = build_standalone(name, args.out or STANDALONE_DIR, force=args.force)
+        print(f"{name}: {path} ({path.stat().st_size / 1e6:.1f} MB)")
     return 0

@@ -49,8 +49,8 @@ from fmus.controller.nominal import NominalParams, ReducedOrderModel
 from fmus.environment.current import CurrentModel, CurrentParams
 
 #: low-frequency (w -> 0) added masses of the box [kg, kg, kg m^2], used if the hydrodynamic
-#: database is unavailable (physics-data.md section 3: A11(0) ~ 0.94e6 kg, A22(0) ~ 5.87e6 kg;
-#: A66(0) from strip theory A22(0) L^2/12)
+#: database is unavailable (docs/environment.md "Relative-flow hull loads": A11(0) ~ 0.94e6 kg,
+#: A22(0) ~ 5.87e6 kg; A66(0) from strip theory A22(0) L^2/12)
 A_ZERO_ESTIMATE = (0.94e6, 5.87e6, 5.87e6 * LPP**2 / 12.0)
 
 

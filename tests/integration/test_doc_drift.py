@@ -92,7 +92,7 @@ def test_the_ship_export_needs_no_unit_conversion_suppressed(tmp_path):
     """docs/fmi-tools.md section 3: every connection of the shipped systems has equal units."""
     from orchestrator.formats.ssp_export import export_ssp
     from orchestrator.session.loading import load_wiring
-    for name in ("track", "track_3dof", "turning_circle"):
+    for name in ("track", "track_3dof"):   # the other shipped systems have events: not exportable
         folder = export_ssp(load_wiring(REPO / "ssp" / f"{name}.json"), tmp_path / name)
         assert "suppressUnitConversion" not in (folder / "SystemStructure.ssd").read_text()
 

@@ -13,7 +13,10 @@ def test_step_study_unknown_scenario_is_one_line_exit_2(capsys):
     from orchestrator.studies.step_study import main as step_study
     assert step_study(["--scenario", "nope"]) == 2
     err = capsys.readouterr().err
-    assert err == "error: --scenario 'nope': unknown scenario (known: track, track_3dof, turning_circle)\n"
+    from orchestrator.studies.step_study import REPO
+    known = sorted(p.stem for p in (REPO / "ssp").glob("*.json")
+                   if p.stem != "campaign_seeds" and not p.stem.endswith(".schema"))
+    assert err == f"error: --scenario 'nope': unknown scenario (known: {', '.join(known)})\n"
 
 
 def test_step_study_help_lists_the_scenarios(capsys):

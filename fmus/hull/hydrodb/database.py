@@ -2,7 +2,7 @@
 
 ``load_database(path=None)`` reads the data file (fileformat.py), validates it once (shapes,
 finite values, frame/units metadata) and caches the result per path. All quantities are in
-the body frame of design.md (x forward, y starboard, z down) about o, SI units, and the paper's
+the body frame of docs/interfaces.md (x forward, y starboard, z down) about o, SI units, and the paper's
 phase convention (frames.py). Interpolation and tails: interp.py.
 """
 from __future__ import annotations

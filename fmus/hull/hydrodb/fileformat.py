@@ -1,6 +1,6 @@
 """The data file of the hydrodynamic database: a compressed NumPy ``.npz`` read with numpy only.
 
-Arrays (body frame of design.md, about o, SI, paper phase convention; see frames.py):
+Arrays (body frame of docs/interfaces.md, about o, SI, paper phase convention; see frames.py):
 
 ========================  ==================  ===============================================
 key                       shape               meaning

@@ -1,0 +1,162 @@
+"""No invalid memory access and no unbounded growth from the FMUs, whatever the host does.
+
+Under valgrind memcheck (``PYTHONMALLOC=malloc``), an fmpy host process that (1) instantiates,
+steps, terminates, frees and exits, (2) gets and sets the FMU state and exits without freeing,
+(3) makes forbidden calls and exits, and (4) exits after an fmi2Fatal (the fixture FMU
+``tests/fixtures/fatal_fmu.py``; the ship FMUs answer every bad call with fmi2Error) shows no
+invalid read, write or free whose stack passes through an FMU binary (the loader or pythonfmu's
+library). The controller runs in the default set; all four FMUs under ``-m slow``, with 50 plain
+runs of each scenario that must all exit cleanly. 300 instantiate / step / free cycles of the hull
+grow the resident memory by at most 50 MB.
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from orchestrator.fmubuild import build
+
+REPO = Path(__file__).resolve().parents[2]
+PYTHON = os.path.realpath(sys.executable)
+FMU_FRAME = re.compile(r"binaries/linux64/")
+SEVERE = re.compile(r"^(Invalid (read|write|free)|Mismatched free)")
+
+HOST = r'''
+import sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+path, scenario = sys.argv[1], sys.argv[2]
+md = read_model_description(path)
+s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier,
+              instanceName="vg")
+s.instantiate()
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.exitInitializationMode()
+outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+for k in range(10):
+    s.doStep(k * 0.05, 0.05)
+def refused(call):
+    try:
+        call()
+    except Exception:
+        return
+    raise SystemExit("a forbidden call was accepted")
+if scenario == "plain":
+    s.getReal(outs); s.terminate(); s.freeInstance()
+elif scenario == "state":
+    st = s.getFMUstate(); s.doStep(0.5, 0.05); s.setFMUstate(st)
+    s.serializeFMUstate(st)                               # exit without any free
+elif scenario == "misuse":
+    refused(lambda: s.getReal([99999])); refused(lambda: s.doStep(0.5, -0.05))
+    refused(lambda: s.setReal([outs[0]], [1.0])); s.getReal(outs)
+elif scenario == "fatal":
+    refused(lambda: s.getReal(outs)); refused(lambda: s.doStep(0.5, 0.05)); s.freeInstance()
+print("host done", scenario)
+'''
+
+
+@pytest.fixture(scope="module")
+def fatal_fmu(tmp_path_factory):
+    return build.build_script(REPO / "tests" / "fixtures" / "fatal_fmu.py", tmp_path_factory.mktemp("fatal"))
+
+
+def _records(text):
+    rec = []
+    for line in text.splitlines():
+        body = re.sub(r"^==\d+== ?", "", line)
+        if body.strip():
+            rec.append(body)
+        elif rec:
+            yield rec
+            rec = []
+    if rec:
+        yield rec
+
+
+def fmu_memory_errors(log: str):
+    """Heads of invalid read/write/free records whose stacks pass through an FMU binary."""
+    return [r[0] for r in _records(log) if SEVERE.match(r[0]) and any(FMU_FRAME.search(x) for x in r)]
+
+
+def _valgrind(fmu: Path, scenario: str, tmp: Path):
+    if shutil.which("valgrind") is None:
+        pytest.skip("valgrind is not installed (Debian: apt-get install valgrind)")
+    log = tmp / f"{scenario}.vg"
+    env = dict(os.environ, PYTHONMALLOC="malloc")
+    r = subprocess.run(["valgrind", f"--log-file={log}", "--num-callers=30", PYTHON, "-c", HOST, str(fmu),
+                        scenario], capture_output=True, text=True, timeout=900, env=env, cwd=tmp)
+    assert r.returncode == 0 and "host done" in r.stdout, (r.returncode, r.stdout, r.stderr[-2000:])
+    text = log.read_text(errors="replace")
+    assert "ERROR SUMMARY" in text
+    return fmu_memory_errors(text)
+
+
+@pytest.mark.parametrize("scenario", ["plain", "state", "misuse"])
+def test_controller_is_clean_under_valgrind(scenario, tmp_path):
+    assert _valgrind(build.ensure_built("controller"), scenario, tmp_path) == []
+
+
+def test_exit_after_a_fatal_error_is_clean_under_valgrind(fatal_fmu, tmp_path):
+    assert _valgrind(fatal_fmu, "fatal", tmp_path) == []
+
+
+def test_the_log_parser_finds_an_invalid_read_in_an_fmu_binary():
+    log = ("==1== Invalid read of size 4\n==1==    at 0x1: finalizePythonInterpreter (in /t/binaries/linux64/X.so)\n"
+           "==1==\n==1== Invalid read of size 8\n==1==    at 0x2: strncmp (in /lib/ld.so)\n==1==\n")
+    assert fmu_memory_errors(log) == ["Invalid read of size 4"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["hull", "environment", "propulsion", "controller"])
+@pytest.mark.parametrize("scenario", ["plain", "state", "misuse"])
+def test_every_fmu_is_clean_under_valgrind(name, scenario, tmp_path):
+    assert _valgrind(build.ensure_built(name), scenario, tmp_path) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["hull", "environment", "propulsion", "controller"])
+def test_fifty_plain_runs_of_each_scenario_exit_cleanly(name, tmp_path):
+    fmu = build.ensure_built(name)
+    for scenario in ("plain", "state", "misuse"):
+        for _ in range(50):
+            r = subprocess.run([PYTHON, "-c", HOST, str(fmu), scenario], capture_output=True, text=True,
+                               timeout=300, cwd=tmp_path)
+            assert r.returncode == 0, (scenario, r.returncode, r.stderr[-1000:])
+
+
+CYCLES = r'''
+import json, sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+path, n = sys.argv[1], int(sys.argv[2])
+md = read_model_description(path); d = extract(path)
+def rss_mb():
+    with open("/proc/self/status") as f:
+        return next(int(l.split()[1]) / 1024 for l in f if l.startswith("VmRSS"))
+first = None
+for i in range(n):
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName=f"h{i}")
+    s.instantiate(); s.setupExperiment(startTime=0.0); s.enterInitializationMode(); s.exitInitializationMode()
+    for k in range(20):
+        s.doStep(k * 0.05, 0.05)
+    s.terminate(); s.freeInstance()
+    if i == 0:
+        first = rss_mb()
+print(json.dumps({"first": first, "last": rss_mb()}))
+'''
+
+
+def test_300_hull_instances_grow_memory_by_at_most_50_mb(tmp_path):
+    r = subprocess.run([PYTHON, "-c", CYCLES, str(build.ensure_built("hull")), "300"], capture_output=True,
+                       text=True, timeout=600, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr[-2000:]
+    m = json.loads(r.stdout.strip().splitlines()[-1])
+    print(f"resident memory after 1 cycle {m['first']:.1f} MB, after 300 cycles {m['last']:.1f} MB")
+    assert m["last"] - m["first"] <= 50.0
