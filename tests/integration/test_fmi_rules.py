@@ -159,18 +159,18 @@ def test_a_state_of_another_model_is_refused(unpacked):
     _still_steps(s, md)
 
 
+def _started(name):
+    """A built FMU, instantiated and initialized with its defaults, and its model description."""
+    fmu = ensure_built(name)
+    return _slave((name, read_model_description(str(fmu)), extract(str(fmu))), name=name)[0], \
+        read_model_description(str(fmu))
+
+
 @pytest.mark.parametrize("name, var, value, out", [("propulsion", "F_th_cmd", 3e6, "X_act"),
                                                    ("controller", "y", 5.0, "e_y"),
                                                    ("environment", "psi", 1.0, "N_env")])
 def test_outputs_follow_an_input_set_at_a_communication_point(name, var, value, out):
-    fmu = ensure_built(name)
-    md = read_model_description(str(fmu))
-    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)), modelIdentifier=md.coSimulation.modelIdentifier,
-                  instanceName="ft")
-    s.instantiate()
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    s.exitInitializationMode()
+    s, md = _started(name)
     vin, vout = _var(md, name=var).valueReference, _var(md, name=out).valueReference
     s.doStep(0.0, H)
     before = s.getReal([vout])[0]
@@ -179,3 +179,18 @@ def test_outputs_follow_an_input_set_at_a_communication_point(name, var, value, 
     assert after != before                                  # at the same instant, before any doStep
     assert vin in [d.valueReference for d in
                    next(u for u in md.outputs if u.variable.valueReference == vout).dependencies]
+
+
+def test_a_tunable_parameter_changes_the_outputs_at_once():
+    """The environment's current direction is tunable: set at a communication point, the current
+    load follows at that instant and from then on (the memoryless model is rebuilt)."""
+    s, md = _started("environment")
+    par = _var(md, name="beta_current")
+    assert par.variability == "tunable" and _var(md, name="Hs").variability == "fixed"
+    y = _var(md, name="Y_current").valueReference
+    s.doStep(0.0, H)
+    before = s.getReal([y])[0]
+    s.setReal([par.valueReference], [math.pi / 2])          # current from the side: no error
+    now = s.getReal([y])[0]
+    s.doStep(H, H)
+    assert abs(now) > 10 * abs(before) + 1.0 and s.getReal([y])[0] == pytest.approx(now, rel=1e-9)
