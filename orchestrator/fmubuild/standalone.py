@@ -17,8 +17,8 @@ removes that entry (as ``patchelf --remove-rpath`` does), so no path of the buil
 for the target's dynamic linker. The ``.py`` files are precompiled (:data:`PRECOMPILE`): ``.pyc``
 files of the unchecked-hash kind (valid whatever mtimes an unzip tool restores), compiled with a
 neutral relative file name; the import system replaces it with the real path at import. Measured
-on the 2-core build machine, precompiling cuts a standalone FMU's start-up in a C host from
-about 1.0 s to 0.3 s for about 7 MB more per FMU (docs/fmi-tools.md section 1).
+on the 2-core build machine, precompiling cuts a standalone FMU's run in a C host (start-up and
+20 steps) from 0.8-1.2 s to 0.4 s for 6.5 MB more per zipped FMU (docs/fmi-tools.md section 1).
 
 The prepared run time is cached in ``build/standalone-runtime/<key>/`` (key: interpreter, numpy
 and this file), so several FMUs from one build carry identical interpreters; in one process they
@@ -38,7 +38,7 @@ import sysconfig
 import tempfile
 import zipfile
 from pathlib import Path
-from typing import Iterator, List, Tuple
+from typing import Iterator, Tuple
 
 from orchestrator.core.errors import BadInput
 from orchestrator.fmubuild.build import REPO, ensure_built
@@ -77,22 +77,35 @@ def _libpython() -> Path:
 
 def drop_runpath(data: bytes) -> bytes:
     """An ELF64 little-endian shared object without its DT_RPATH / DT_RUNPATH entries (the
-    dynamic section is compacted and padded with DT_NULL); other files are returned unchanged."""
+    dynamic section is compacted and padded with DT_NULL, the dropped path strings zeroed, as
+    ``patchelf --remove-rpath`` does); other files are returned unchanged."""
     if data[:4] != b"\x7fELF" or data[4] != 2 or data[5] != 1:
         return data
     out = bytearray(data)
     phoff, = struct.unpack_from("<Q", data, 0x20)
     phentsize, phnum = struct.unpack_from("<HH", data, 0x36)
-    for i in range(phnum):
-        p_type, _, p_offset, _, _, p_filesz = struct.unpack_from("<IIQQQQ", data, phoff + i * phentsize)
+    heads = [struct.unpack_from("<IIQQQQ", data, phoff + i * phentsize) for i in range(phnum)]
+    for p_type, _, p_offset, _, _, p_filesz in heads:
         if p_type != 2:                                  # PT_DYNAMIC
             continue
         entries = [struct.unpack_from("<qQ", data, p_offset + 16 * k) for k in range(p_filesz // 16)]
         kept = [e for e in entries if e[0] not in (DT_RPATH, DT_RUNPATH)]
-        kept += [(0, 0)] * (len(entries) - len(kept))
-        for k, (tag, val) in enumerate(kept):
+        for k, (tag, val) in enumerate(kept + [(0, 0)] * (len(entries) - len(kept))):
             struct.pack_into("<qQ", out, p_offset + 16 * k, tag, val)
+        strtab = _file_offset(heads, dict(entries).get(5, 0))     # DT_STRTAB (a virtual address)
+        for tag, val in entries:
+            if tag in (DT_RPATH, DT_RUNPATH) and strtab is not None:
+                end = out.index(b"\0", strtab + val)
+                out[strtab + val:end] = bytes(end - strtab - val)
     return bytes(out)
+
+
+def _file_offset(heads, vaddr: int):
+    """File offset of virtual address ``vaddr`` (PT_LOAD segments), or None."""
+    for p_type, _, p_offset, p_vaddr, _, p_filesz in heads:
+        if p_type == 1 and p_vaddr <= vaddr < p_vaddr + p_filesz:
+            return vaddr - p_vaddr + p_offset
+    return None
 
 
 def _native(src: Path, dst: Path) -> None:
@@ -227,7 +240,3 @@ def build_standalone(name: str, out_dir=STANDALONE_DIR, force: bool = False) -> 
         shutil.copy2(side, out_dir / side.name)
     return out
 
-
-def build_all_standalone(names: List[str], out_dir=STANDALONE_DIR, force: bool = False) -> List[Path]:
-    check_toolchain()
-    return [build_standalone(n, out_dir, force) for n in names]
