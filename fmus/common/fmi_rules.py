@@ -94,10 +94,6 @@ class ErrorSignal:
             except (OSError, AttributeError):
                 self._flag = None
 
-    @property
-    def connected(self) -> bool:
-        return self._flag is not None
-
     def flag(self) -> None:
         self.count += 1
         if self._flag is not None:

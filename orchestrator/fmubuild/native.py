@@ -1,6 +1,7 @@
 """The FMU binary: the project's C loader in front of pythonfmu's library (Linux x86-64).
 
-``binaries/linux64/<modelIdentifier>.so`` of every FMU we build is ``native/loader.c``, compiled
+``binaries/linux64/<modelIdentifier>.so`` of every FMU we build is ``native/loader.c`` (FMI forwarding)
+with ``native/loader_python.c`` (paths, Python start-up), compiled
 here with the system C compiler; pythonfmu's own library ships beside it as
 ``pythonfmu-export.so``. The loader
 
@@ -33,7 +34,7 @@ from typing import Optional
 from orchestrator.core.errors import BadInput
 
 NATIVE = Path(__file__).resolve().parent / "native"
-SOURCES = (NATIVE / "loader.c", NATIVE / "fmi2_min.h")
+SOURCES = (NATIVE / "loader.c", NATIVE / "loader_python.c", NATIVE / "loader.h", NATIVE / "fmi2_min.h")
 PYTHONFMU_LIB = "pythonfmu-export.so"
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-fPIC", "-fvisibility=hidden", "-shared",
           "-Wl,-z,nodelete")
@@ -60,7 +61,8 @@ def loader_library(out_dir: Path) -> Path:
     if not lib.is_file():
         lib.parent.mkdir(parents=True, exist_ok=True)
         tmp = lib.with_suffix(".tmp.so")
-        cmd = [cc, *CFLAGS, f"-I{include}", "-o", str(tmp), str(SOURCES[0]), "-ldl", "-pthread"]
+        c_files = [str(s) for s in SOURCES if s.suffix == ".c"]
+        cmd = [cc, *CFLAGS, f"-I{include}", "-o", str(tmp), *c_files, "-ldl", "-pthread"]
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             raise BadInput(f"compiling the FMU loader failed: {' '.join(r.stderr.split())[:400]}")

@@ -35,11 +35,11 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "fmi2_min.h"
+#include "loader.h"
 
 #define EXPORT __attribute__((visibility("default")))
 #define MAGIC 0x464d494cu    /* "FMIL": marks a live loader instance */
 #define PFMU_LIB "pythonfmu-export.so"
-#define PY_BUNDLE "python"   /* resources/python/ */
 
 /* ---------------------------------------------------------------- state */
 
@@ -82,16 +82,6 @@ static void *g_fn[F_COUNT];      /* pythonfmu's entry points (NULL = missing) */
 static void (*g_finalize)(void); /* pythonfmu's finalizePythonInterpreter */
 static int g_live;               /* live instances (guarded by g_lock) */
 
-/* Python we initialised ourselves (mode b); unused in mode a. */
-static struct {
-    int owned;
-    PyThreadState *main_ts;
-    PyThreadState *(*SaveThread)(void);
-    PyGILState_STATE (*GILState_Ensure)(void);
-    void (*GILState_Release)(PyGILState_STATE);
-    int (*RunSimpleString)(const char *);
-} g_py;
-
 /* -------------------------------------------------------------- logging */
 
 /* Log through the host's logger (if any); msg is passed as an argument. */
@@ -109,7 +99,7 @@ static void log_cb(const fmi2CallbackFunctions *cb, const char *name,
 }
 
 /* Remember a fatal set-up error (caller holds g_lock). */
-static int fail(const char *fmt, ...)
+int fail(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -119,211 +109,6 @@ static int fail(const char *fmt, ...)
     return -1;
 }
 
-/* ---------------------------------------------------------------- paths */
-
-static int hexval(char c)
-{
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-}
-
-/* file:///a%20b/ , file:/a , file://localhost/a -> /a b ; 0 on success */
-static int uri_to_path(const char *uri, char *out, size_t cap)
-{
-    size_t n = 0;
-    if (!uri || strncmp(uri, "file:", 5) != 0) return -1;
-    uri += 5;
-    if (strncmp(uri, "//localhost/", 12) == 0) uri += 11;
-    else if (strncmp(uri, "//", 2) == 0) uri += 2;
-    if (*uri != '/') return -1;
-    for (; *uri && n + 1 < cap; uri++) {
-        int hi, lo;
-        if (*uri == '%' && (hi = hexval(uri[1])) >= 0 && (lo = hexval(uri[2])) >= 0) {
-            out[n++] = (char)(hi * 16 + lo);
-            uri += 2;
-        } else {
-            out[n++] = *uri;
-        }
-    }
-    if (*uri) return -1;                       /* too long */
-    while (n > 1 && out[n - 1] == '/') n--;    /* drop trailing slashes */
-    out[n] = '\0';
-    return 0;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* snprintf for paths: -1 if the result would not fit. */
-static int pathf(char *out, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    int n;
-    va_start(ap, fmt);
-    n = vsnprintf(out, cap, fmt, ap);
-    va_end(ap);
-    return (n < 0 || (size_t)n >= cap) ? -1 : 0;
-}
-
-/* Directory holding this loader (binaries/linux64). */
-static int own_dir(char *out, size_t cap)
-{
-    Dl_info info;
-    char *slash;
-    if (!dladdr((void *)&own_dir, &info) || !info.dli_fname) return -1;
-    if (pathf(out, cap, "%s", info.dli_fname)) return -1;
-    slash = strrchr(out, '/');
-    if (!slash) return -1;
-    *slash = '\0';
-    return 0;
-}
-
-/* ------------------------------------------------ bundled CPython (b) */
-
-#define STR2(x) #x
-#define STR(x) STR2(x)
-#define PY_BUNDLE_VER STR(PY_MAJOR_VERSION) "." STR(PY_MINOR_VERSION)   /* "3.11" */
-
-/* The part of the C API used for start-up, resolved from the bundle. */
-static struct {
-    int (*IsInitialized)(void);
-    void (*PreConfig_InitIsolatedConfig)(PyPreConfig *);
-    PyStatus (*PreInitialize)(const PyPreConfig *);
-    void (*Config_InitIsolatedConfig)(PyConfig *);
-    PyStatus (*Config_SetBytesString)(PyConfig *, wchar_t **, const char *);
-    PyStatus (*WideStringList_Append)(PyWideStringList *, const wchar_t *);
-    PyStatus (*InitializeFromConfig)(const PyConfig *);
-    void (*Config_Clear)(PyConfig *);
-    int (*Status_Exception)(PyStatus);
-    wchar_t *(*DecodeLocale)(const char *, size_t *);
-    void (*Mem_RawFree)(void *);
-} api;
-
-static int py_resolve(void *h)
-{
-    static const struct { const char *name; void **slot; } tab[] = {
-        { "Py_IsInitialized", (void **)&api.IsInitialized },
-        { "PyPreConfig_InitIsolatedConfig", (void **)&api.PreConfig_InitIsolatedConfig },
-        { "Py_PreInitialize", (void **)&api.PreInitialize },
-        { "PyConfig_InitIsolatedConfig", (void **)&api.Config_InitIsolatedConfig },
-        { "PyConfig_SetBytesString", (void **)&api.Config_SetBytesString },
-        { "PyWideStringList_Append", (void **)&api.WideStringList_Append },
-        { "Py_InitializeFromConfig", (void **)&api.InitializeFromConfig },
-        { "PyConfig_Clear", (void **)&api.Config_Clear },
-        { "PyStatus_Exception", (void **)&api.Status_Exception },
-        { "Py_DecodeLocale", (void **)&api.DecodeLocale },
-        { "PyMem_RawFree", (void **)&api.Mem_RawFree },
-        { "PyEval_SaveThread", (void **)&g_py.SaveThread },
-        { "PyGILState_Ensure", (void **)&g_py.GILState_Ensure },
-        { "PyGILState_Release", (void **)&g_py.GILState_Release },
-        { "PyRun_SimpleString", (void **)&g_py.RunSimpleString },
-    };
-    size_t i;
-    for (i = 0; i < sizeof tab / sizeof *tab; i++)
-        if (!(*tab[i].slot = dlsym(h, tab[i].name)))
-            return fail("bundled libpython lacks %s", tab[i].name);
-    return 0;
-}
-
-/* Report a failed PyStatus; never calls Py_ExitStatusException. */
-static int py_failed(PyStatus st, const char *step)
-{
-    return fail("Python %s failed: %s%s%s", step, st.func ? st.func : "",
-                st.func ? ": " : "", st.err_msg ? st.err_msg : "(no message)");
-}
-
-/* Append "<home>/<rel>" to sys.path (decoded as UTF-8: pre-init set utf8_mode). */
-static int add_path(PyConfig *cfg, const char *home, const char *rel)
-{
-    char buf[4200];
-    wchar_t *w;
-    PyStatus st;
-    if (pathf(buf, sizeof buf, "%s/%s", home, rel)) return fail("path too long");
-    if (!(w = api.DecodeLocale(buf, NULL))) return fail("cannot decode path %s", buf);
-    st = api.WideStringList_Append(&cfg->module_search_paths, w);
-    api.Mem_RawFree(w);
-    return api.Status_Exception(st) ? py_failed(st, "sys.path setup") : 0;
-}
-
-/* Fill an isolated PyConfig: home = bundle, explicit sys.path, no env vars. */
-static int py_config(PyConfig *cfg, const char *home)
-{
-    static const char *rel[] = {
-        "lib/python" PY_BUNDLE_VER, "lib/python" PY_BUNDLE_VER "/lib-dynload",
-        "lib/python" PY_BUNDLE_VER "/site-packages" };
-    size_t i;
-    api.Config_InitIsolatedConfig(cfg);  /* isolated, use_environment=0, safe_path=1 */
-    cfg->user_site_directory = 0;        /* (already so; stated for the reader) */
-    cfg->install_signal_handlers = 0;    /* never steal the host's SIGINT */
-    cfg->site_import = 0;                /* sys.path is set explicitly below */
-    cfg->write_bytecode = 0;             /* never write __pycache__ into the FMU */
-    cfg->pathconfig_warnings = 0;
-    cfg->module_search_paths_set = 1;
-    if (api.Status_Exception(api.Config_SetBytesString(cfg, &cfg->home, home)))
-        return fail("cannot set PyConfig.home");
-    if (api.Status_Exception(api.Config_SetBytesString(cfg, &cfg->program_name,
-                                                       "python" PY_BUNDLE_VER)))
-        return fail("cannot set PyConfig.program_name");
-    for (i = 0; i < sizeof rel / sizeof *rel; i++)
-        if (add_path(cfg, home, rel[i]) != 0) return -1;
-    return 0;
-}
-
-/* Pre-initialise (UTF-8 mode, host locale untouched) and initialise. */
-static int py_start(const char *home)
-{
-    PyPreConfig pc;
-    PyConfig cfg;
-    PyStatus st;
-    api.PreConfig_InitIsolatedConfig(&pc);
-    pc.utf8_mode = 1;               /* paths/stdio UTF-8 even under LANG=C / env -i */
-    st = api.PreInitialize(&pc);
-    if (api.Status_Exception(st)) return py_failed(st, "pre-initialisation");
-    if (py_config(&cfg, home) != 0) { api.Config_Clear(&cfg); return -1; }
-    st = api.InitializeFromConfig(&cfg);
-    api.Config_Clear(&cfg);
-    return api.Status_Exception(st) ? py_failed(st, "initialisation") : 0;
-}
-
-/* Check the bundle's libpython is the X.Y whose PyConfig layout we compiled. */
-static int py_check_version(void *h)
-{
-    const unsigned long *ver = dlsym(h, "Py_Version");
-    if (!ver) return fail("bundled libpython has no Py_Version (older than 3.11?)");
-    if ((*ver >> 16) != ((unsigned long)PY_VERSION_HEX >> 16))
-        return fail("bundled libpython is %lu.%lu, loader built for %s",
-                    *ver >> 24, (*ver >> 16) & 0xff, PY_BUNDLE_VER);
-    return 0;
-}
-
-/* Mode (b): load resources/python/lib/libpythonX.Y.so.1.0 and start it. */
-static int use_bundled_python(const char *resources)
-{
-    char home[4096], lib[4096], probe[4096];
-    void *h;
-    if (pathf(home, sizeof home, "%s/" PY_BUNDLE, resources) ||
-        pathf(lib, sizeof lib, "%s/lib/libpython" PY_BUNDLE_VER ".so.1.0", home) ||
-        pathf(probe, sizeof probe, "%s/lib/python" PY_BUNDLE_VER "/encodings/__init__.py", home))
-        return fail("resource path too long");
-    if (!exists(lib))
-        return fail("no Python in this process and no bundled Python at %s", lib);
-    if (!exists(probe))
-        return fail("bundled Python has no stdlib (%s missing)", probe);
-    if (!(h = dlopen(lib, RTLD_NOW | RTLD_GLOBAL)))
-        return fail("dlopen(%s) failed: %s", lib, dlerror());
-    if (py_check_version(h) != 0 || py_resolve(h) != 0) return -1;
-    if (api.IsInitialized()) return 0;  /* initialised meanwhile: share it */
-    if (py_start(home) != 0) return -1;
-    g_py.owned = 1;
-    g_py.main_ts = g_py.SaveThread();   /* release the GIL; pythonfmu uses PyGILState */
-    return 0;
-}
-
 /* --------------------------------------------------- pythonfmu's library */
 
 /* Runs at exit() before pythonfmu's static destructors (LIFO, see top). */
@@ -331,19 +116,7 @@ static void at_exit(void)
 {
     if (g_finalize) g_finalize();   /* pythonfmu's static shared_ptr -> empty */
     g_finalize = NULL;
-    /* Our own interpreter is deliberately NOT finalised: Py_FinalizeEx with
-     * scipy loaded reads freed memory (scipy._uarray, valgrind-proven, ~10%
-     * segfaults).  Only flush Python's stdio, and only when no instance is
-     * alive (nothing can be holding the GIL then). */
-    if (g_py.owned && g_live == 0) {
-        PyGILState_STATE st = g_py.GILState_Ensure();
-        g_py.RunSimpleString("import sys\n"
-                             "for f in (sys.stdout, sys.stderr):\n"
-                             "    try: f.flush()\n"
-                             "    except Exception: pass\n");
-        g_py.GILState_Release(st);
-        g_py.owned = 0;
-    }
+    if (g_live == 0) python_flush_at_exit();
 }
 
 #define AS_NAME(n) "fmi2" #n,
@@ -367,23 +140,6 @@ static int load_pythonfmu(const char *resources)
     if (!g_fn[F_Instantiate]) return fail("%s has no fmi2Instantiate", path);
     *(void **)&g_finalize = dlsym(h, "finalizePythonInterpreter");
     if (atexit(at_exit) != 0) return fail("atexit() failed");
-    return 0;
-}
-
-/* Mode (a) with a libpython that nobody initialised yet (a C/C++ host
- * linking it): initialise it here, signals untouched, so that pythonfmu never
- * owns it - pythonfmu would Py_Finalize it at exit, which scipy does not
- * survive (valgrind: invalid read in scipy._uarray during finalisation). */
-static int init_host_python(int (*is_init)(void))
-{
-    void (*init_ex)(int);
-    PyThreadState *(*save)(void);
-    if (is_init()) return 0;
-    *(void **)&init_ex = dlsym(RTLD_DEFAULT, "Py_InitializeEx");
-    *(void **)&save = dlsym(RTLD_DEFAULT, "PyEval_SaveThread");
-    if (!init_ex || !save) return fail("process libpython lacks Py_InitializeEx");
-    init_ex(0);
-    save();                         /* release the GIL, as in mode (b) */
     return 0;
 }
 
