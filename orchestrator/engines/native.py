@@ -1,10 +1,12 @@
 """Load the FMUs' native libraries in the process's main thread before FMUs run elsewhere.
 
-pythonfmu FMUs import numpy and scipy inside the host process. When scipy's bundled libgfortran is
-first loaded from a non-main thread (a Dask task thread, or one of libcosim's worker threads), the
-process can abort at exit ("free(): corrupted unsorted chunks", SIGABRT in libgfortran's
-close_units; measured in about half of the Dask worker exits). Importing them first from the main
-thread avoids it. Used by the campaign workers (a worker plugin) and the libcosim/Ecos runners.
+pythonfmu FMUs import numpy inside the host process, and engines call them from worker threads (a
+Dask task thread, libcosim's threads). When the FMUs still imported scipy, its bundled libgfortran,
+first loaded from such a thread, could abort the process at exit ("free(): corrupted unsorted
+chunks"; about half of the Dask worker exits). The FMUs' run time is numpy-only now; numpy (with its
+OpenBLAS) and fmpy are still loaded from the main thread first, so that no native library of the
+FMUs is first initialized on a worker thread. Used by the campaign workers (a worker plugin) and the
+libcosim/Ecos runners.
 """
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ import importlib
 import threading
 
 #: third-party modules with native libraries that the FMUs use
-PRELOAD = ("numpy", "scipy.interpolate", "scipy.optimize", "scipy.linalg", "scipy.special", "fmpy.fmi2")
+PRELOAD = ("numpy", "fmpy.fmi2")
 
 
 def preload() -> str:

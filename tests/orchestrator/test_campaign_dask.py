@@ -79,7 +79,7 @@ def test_four_runs_on_two_workers_equal_serial_runs(tmp_path, wiring, cluster):
 def _preloaded(dask_worker):
     import sys
     threads = [p.thread for p in dask_worker.plugins.values() if hasattr(p, "thread")]
-    return threads, "scipy.interpolate" in sys.modules
+    return threads, "numpy" in sys.modules and "fmpy.fmi2" in sys.modules
 
 
 def test_workers_load_native_libraries_in_their_main_thread(tmp_path, wiring, cluster):
