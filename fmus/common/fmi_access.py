@@ -9,7 +9,7 @@ recomputing them lazily on the first get after a set (direct-feedthrough FMUs on
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 from pythonfmu import Boolean, Fmi2Causality, Integer, Real, String
 

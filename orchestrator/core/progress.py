@@ -1,7 +1,6 @@
 """Progress bar on a terminal: simulated time and real-time factor (tqdm), updated ~5 times a second."""
 from __future__ import annotations
 
-import time
 
 
 class Progress:

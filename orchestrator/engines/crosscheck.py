@@ -28,11 +28,11 @@ import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 
-from orchestrator.core.errors import BadInput, OrchestratorError, SimulationFailed
+from orchestrator.core.errors import OrchestratorError, SimulationFailed
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_VARS = ("hull.x", "hull.y", "hull.psi")

@@ -103,7 +103,6 @@ _MODULE = re.compile(r"(?<![\w.])((?:orchestrator|fmus)(?:\.\w+)+)")
 
 @pytest.mark.parametrize("doc", DOCS, ids=[str(d.relative_to(REPO)) for d in DOCS])
 def test_docs_name_only_paths_and_modules_that_exist(doc):
-    import importlib.util
     text = doc.read_text()
     missing = [p for p in sorted(set(_PATH.findall(text)))
                if "<" not in p and "*" not in p and not (REPO / p).exists() and not (doc.parent / p).exists()]

@@ -11,7 +11,6 @@ from orchestrator.campaign.run_metrics import check_metrics, compute_metrics
 from orchestrator.campaign.spec import load_campaign
 from orchestrator.cli import main as cli_main
 from orchestrator.core.errors import BadInput
-from orchestrator.studies.metrics import tracking_metrics
 from orchestrator.core.model import ModelInfo, Variable
 from orchestrator.core.system import Component, Experiment, System
 from orchestrator.session.loading import load_wiring

@@ -3,7 +3,6 @@ import io
 import json
 
 import numpy as np
-from numpy.testing import assert_allclose
 
 from orchestrator.cli import build_parser, main
 from orchestrator.core.results import read_csv, read_run

@@ -1,7 +1,5 @@
 """Wiring semantics: parameter sets, record patterns, factor/offset, built-name FMUs, plot hook."""
 import json
-import sys
-import types
 
 import numpy as np
 import pytest

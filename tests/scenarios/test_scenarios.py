@@ -9,7 +9,6 @@ of floating-point summation order (e.g. another BLAS), not randomness: 0.5 % on 
 import json
 from pathlib import Path
 
-import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 

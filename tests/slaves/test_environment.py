@@ -1,5 +1,4 @@
 """The Environment slave in-process (fmus/environment/environment_fmu.py)."""
-import math
 
 import numpy as np
 import pytest

@@ -5,7 +5,6 @@ checked against it and against the BEM added mass (Ogilvie 1964), independent da
 """
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
 
 from fmus.hull.hydrodb import load_database
 from orchestrator.hydrodb import retardation
