@@ -113,23 +113,25 @@ def plot_turning_circle(d, info, out_dir: Path) -> List[Path]:
     return [_save(plt, fig, out_dir / "turning_circle.png")]
 
 
+def _desired_vs_actual(d, info, path: Path, spec) -> Path:
+    """One figure of ``controller.<var>_d`` (dashed) and ``hull.<var>``; spec = (var, symbol,
+    y label, what)."""
+    var, symbol, ylabel, what = spec
+    plt, fig, (ax,) = _fig(1)
+    ax.plot(d["time"], d[f"controller.{var}_d"], "k--", label=f"{symbol}_d")
+    ax.plot(d["time"], d[f"hull.{var}"], "tab:blue", label=f"{symbol} ship")
+    ax.set_ylabel(ylabel); ax.set_xlabel("time [s]"); ax.grid(alpha=0.3); ax.legend()
+    ax.set_title(f"{info['name']}: desired and actual {what}", fontsize=9)
+    return _save(plt, fig, path)
+
+
 def plot_tracking(d, info, out_dir: Path) -> List[Path]:
     t = d["time"]
     ctrl = info["controller"]
     phi2, phi3 = float(ctrl.get("Phi_2", 0.1)), float(ctrl.get("Phi_3", 0.01))
-    out = []
-    plt, fig, (ax,) = _fig(1)
-    ax.plot(t, d["controller.x_d"], "k--", label="X_d")
-    ax.plot(t, d["hull.x"], "tab:blue", label="X ship")
-    ax.set_ylabel("X [m]"); ax.set_xlabel("time [s]"); ax.grid(alpha=0.3); ax.legend()
-    ax.set_title(f"{info['name']}: desired and actual surge displacement", fontsize=9)
-    out.append(_save(plt, fig, out_dir / "surge_position.png"))
-    plt, fig, (ax,) = _fig(1)
-    ax.plot(t, d["controller.u_d"], "k--", label="u_d")
-    ax.plot(t, d["hull.u"], "tab:blue", label="u ship")
-    ax.set_ylabel("surge velocity [m/s]"); ax.set_xlabel("time [s]"); ax.grid(alpha=0.3); ax.legend()
-    ax.set_title(f"{info['name']}: desired and actual surge velocity", fontsize=9)
-    out.append(_save(plt, fig, out_dir / "surge_velocity.png"))
+    out = [_desired_vs_actual(d, info, out_dir / "surge_position.png", ("x", "X", "X [m]", "surge displacement")),
+           _desired_vs_actual(d, info, out_dir / "surge_velocity.png",
+                              ("u", "u", "surge velocity [m/s]", "surge velocity"))]
     plt, fig, axes = _fig(3, 2.4)
     sat = d.get("propulsion.sat_torque", np.zeros_like(t))
     for ax, key, label in zip(axes, ["controller.e_x", "propulsion.F_deliv", "propulsion.T_pr"],
