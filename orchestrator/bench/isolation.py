@@ -41,7 +41,7 @@ from orchestrator.core.paths import PACKAGE_DIR, checkout
 
 Row = Tuple[str, float, str]
 NATIVE = (checkout() or PACKAGE_DIR.parent) / "tests" / "native"
-HOST_FILES = ("isohost.c", "isohost_cmds.c", "isohost_more.c")
+HOST_FILES = ("isohost.c", "isohost_cmds.c", "isohost_more.c", "isohost_hostile.c")
 CASES = {"hull": ("X_act=1e6,Y_act=2e5,N_act=1e7,X_env=-1e5", "x"),
          "controller": ("x=1,y=2,psi=0.1,u=3", "F_th_cmd")}
 STEPS = {"hull": 40, "controller": 400}

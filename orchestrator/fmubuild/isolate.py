@@ -32,7 +32,7 @@ from orchestrator.core.errors import BadInput
 from orchestrator.fmubuild.loader import SOURCE_DIR as LOADER_DIR, compiler
 
 SOURCE_DIR = Path(__file__).resolve().parent / "isolate_c"
-CLIENT_C = ("client.c", "client_args.c", "client_fmi.c", "client_shm.c", "client_state.c",
+CLIENT_C = ("client.c", "client_args.c", "client_fmi.c", "client_live.c", "client_shm.c", "client_state.c",
             "spawn.c", "ipc.c")
 SERVER_C = ("server.c", "server_ops.c", "server_state.c", "ipc.c")
 HEADERS = ("client.h", "ipc.h", "shm.h", "server.h")

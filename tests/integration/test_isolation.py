@@ -64,7 +64,8 @@ def isohost(tmp_path_factory):
     exe = tmp_path_factory.mktemp("isohost") / "isohost"
     subprocess.run([cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror",
                     f"-I{REPO / 'orchestrator' / 'fmubuild' / 'loader_c'}", "-o", str(exe),
-                    *(str(NATIVE / f) for f in ("isohost.c", "isohost_cmds.c", "isohost_more.c")),
+                    *(str(NATIVE / f) for f in ("isohost.c", "isohost_cmds.c", "isohost_more.c",
+                                                               "isohost_hostile.c")),
                     "-ldl", "-pthread"], check=True, capture_output=True, text=True)
     return exe
 

@@ -16,6 +16,8 @@
  *   isohost hold  DIR                 instantiate, print "ready", sleep (for kill -9 tests)
  *   isohost seq   DIR_A DIR_B         run A, free it, delete DIR_A, run B
  *   isohost thread DIR                instantiate on a thread that ends, then step from main
+ *   isohost stray DIR | stop DIR      hostile hosts: stray states and instances, a stopped
+ *                                     model process (isohost_hostile.c)
  * DIR: unzipped FMU.  SETS: "name=value,..." real inputs (or -), OUTS: "name,..." reals.
  * The logger treats the message as a printf format, as FMI 2.0 says a host may.
  */

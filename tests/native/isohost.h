@@ -44,4 +44,5 @@ int cmd_bench(int argc, char **argv);
 int cmd_args(const char *dir);
 int cmd_async(const char *dir, int n);
 int cmd_two(const char *dir, int n);
+int cmd_hostile(const char *cmd, const char *dir);   /* isohost_hostile.c */
 #endif

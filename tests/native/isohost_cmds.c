@@ -213,6 +213,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "hold") && argc == 3) return cmd_hold(argv[2]);
     if (!strcmp(cmd, "thread") && argc == 3) return cmd_thread(argv[2]);
     if (!strcmp(cmd, "seq") && argc == 4) return cmd_seq(argv[2], argv[3]);
+    if ((!strcmp(cmd, "stray") || !strcmp(cmd, "stop")) && argc == 3) return cmd_hostile(cmd, argv[2]);
     fprintf(stderr, "usage: see the header of isohost.c\n");
     return 2;
 }

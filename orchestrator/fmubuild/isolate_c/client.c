@@ -166,7 +166,14 @@ static fmi2Status await_socket(Inst *in, int op, int timeout_ms)
             struct pollfd p[2] = { { in->ch.fd, POLLIN, 0 }, { in->out_fd, POLLIN, 0 } };
             k = poll(p, in->out_fd >= 0 ? 2 : 1, timeout_ms);
             if (k < 0 && errno == EINTR) continue;
-            if (k == 0) { kill_server(in); died(in, op); return fmi2Error; }  /* timed out */
+            if (k == 0) {                                                     /* timed out */
+                ilog(in, fmi2Error, "shipfmu: the model process (pid %d) did not answer fmi2%s "
+                     "within %d s (SHIPFMU_TIMEOUT_S): killing it", (int)in->pid, op_name(op),
+                     timeout_ms / 1000);
+                kill_server(in);
+                died(in, op);
+                return fmi2Error;
+            }
             if (in->out_fd >= 0 && p[1].revents) drain_output(in, 0, fmi2OK);
             if (k > 0 && !p[0].revents) continue;
         }
@@ -228,9 +235,10 @@ int start_server(Inst *in, const char *bindir, const char *id)
     memset(&s, 0, sizeof s);
     if (open_channel(in, sv, pp, &dn, &s.shm) != 0) return -1;
     s.argv[0] = LDSO; s.argv[1] = exe; s.argv[2] = inproc; s.argv[3] = in->shm ? "shm" : "socket";
-    s.envp[0] = "PATH=/usr/bin:/bin";
     s.sock = sv[1]; s.outw = pp[1]; s.devnull = dn; s.parent = getpid();
-    spawn(&s);
+    if ((s.envp = model_env())) spawn(&s);
+    else s.err = ENOMEM;
+    free_env(s.envp);
     close(sv[1]); close(pp[1]); close(dn);
     if (s.shm >= 0) close(s.shm);                 /* the mapping stays */
     in->ch.fd = sv[0];

@@ -16,7 +16,9 @@
 #define LDSO "/lib64/ld-linux-x86-64.so.2"   /* the x86-64 ABI's program interpreter */
 #define PATH_CAP 4096
 
-typedef struct {
+typedef struct State State;         /* an FMU state handed to the host (client_state.c) */
+typedef struct Inst Inst;
+struct Inst {
     unsigned magic;
     pthread_mutex_t lock;           /* one call at a time on this instance */
     Chan ch;                        /* socket to the instance's server process */
@@ -37,17 +39,24 @@ typedef struct {
     double last_drain;              /* when server output was last read (shm path), s */
     char line[2048];                /* partial line of server output */
     size_t line_len;
-} Inst;
+    pid_t owner;                    /* the process that instantiated (a forked child may not use it) */
+    int timeout_ms;                 /* watchdog: longest wait for a reply (< 0: none) */
+    State *states;                  /* the live FMU states handed out (pointers compared only) */
+    Inst *next_live;                /* registry of live instances (client_live.c) */
+    uint32_t spin_ns[OP_COUNT];     /* adaptive spin before sleeping, per op (shm.h) */
+};
 
 /* One process start (spawn.c): argv = { LDSO, server, inproc, channel, NULL }. */
 typedef struct {
-    char *argv[5], *envp[2];               /* see child() in spawn.c */
+    char *argv[5], **envp;                 /* see child() in spawn.c; envp from model_env() */
     int sock, outw, devnull, shm;          /* shm: memfd or -1 */
     pid_t parent, pid;
     int err;
 } Spawn;
 
 int spawn(Spawn *s);                /* 0, or -1 with s->err */
+char **model_env(void);             /* PATH + the host's numerics/threading variables (spawn.c) */
+void free_env(char **env);
 
 /* Log through the host's logger as data ("%s"), whatever the text contains. */
 void ilog(const Inst *in, fmi2Status st, const char *fmt, ...);
@@ -72,6 +81,17 @@ fmi2Status roundtrip(Inst *in, int op, int timeout_ms);
 void stop_server(Inst *in);
 
 const char *op_name(int op);
+
+/* The registry of live instances (client_live.c): a host's pointer is compared with those handed
+ * out, never dereferenced before it matches one; instances of a forked parent are refused. */
+void live_add(Inst *in);
+void live_remove(Inst *in);
+Inst *live_find(fmi2Component c);     /* the instance, or NULL: not one of ours (now) */
+int owned_here(Inst *in, int op);     /* 1, or 0 with the refusal logged (forked child) */
+void spawn_after_fork(void);          /* spawn.c: the spawner thread is gone in a child */
+int env_timeout_ms(void);             /* SHIPFMU_TIMEOUT_S, default DEFAULT_TIMEOUT_S */
+void free_states(Inst *in);           /* client_state.c: the host handles of a freed instance */
+#define DEFAULT_TIMEOUT_S 600
 
 /* Shared by the client's files. */
 Inst *call_begin(fmi2Component c, int op); /* lock a live instance, start request op; or NULL */

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <unistd.h>
 #include "client.h"
 
@@ -19,11 +20,12 @@ typedef const fmi2ValueReference cvr;
 
 /* ------------------------------------------------------------ helpers */
 
-/* Lock a live instance and start request `op`; NULL (reason logged) if it cannot be used. */
+/* Lock a live instance and start request `op`; NULL (reason logged) if it cannot be used.
+ * The owner check comes before the lock: in a forked child the lock may be held for ever. */
 Inst *call_begin(fmi2Component c, int op)
 {
-    Inst *in = c;
-    if (!in || in->magic != INST_MAGIC) return NULL;
+    Inst *in = live_find(c);
+    if (!in || !owned_here(in, op)) return NULL;
     pthread_mutex_lock(&in->lock);
     if (in->dead || in->pending) {
         ilog(in, fmi2Error, "shipfmu: fmi2%s refused: %s", op_name(op),
@@ -49,7 +51,7 @@ fmi2Status call_end(Inst *in, fmi2Status st)
         Inst *in = call_begin(c, op);                              \
         if (!in) return fmi2Error;                            \
         puts;                                                 \
-        return call_end(in, roundtrip(in, op, -1));                \
+        return call_end(in, roundtrip(in, op, in->timeout_ms));                \
     }
 
 static void put_vrs(Inst *in, cvr vr[], size_t n)
@@ -115,6 +117,8 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
     if (cb) in->cb = *cb;
     snprintf(in->name, sizeof in->name, "%s", name ? name : "");
     in->ch.fd = in->out_fd = -1;
+    in->owner = getpid();
+    in->timeout_ms = env_timeout_ms();
     if (own_location(dir, sizeof dir, id, sizeof id) != 0) {
         ilog(in, fmi2Error, "shipfmu: fmi2Instantiate: cannot find this library's own folder");
         return free(in), NULL;
@@ -137,21 +141,38 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
     put_str(&in->tx, fileuri);
     put_i32(&in->tx, visible);
     put_i32(&in->tx, log_on);
-    if (roundtrip(in, OP_INSTANTIATE, -1) > fmi2Warning) {
+    if (roundtrip(in, OP_INSTANTIATE, in->timeout_ms) > fmi2Warning) {
         if (!in->dead) ilog(in, fmi2Error, "shipfmu: fmi2Instantiate failed in the model process");
         return discard(in), NULL;
     }
+    live_add(in);
     return in;
+}
+
+/* In a forked child: drop this process's copy of a parent's instance (its descriptors and
+ * mapping are copies; the parent's model process and the parent are not touched). */
+static void forget(Inst *in)
+{
+    if (in->ch.fd >= 0) close(in->ch.fd);
+    if (in->out_fd >= 0) close(in->out_fd);
+    if (in->shm) munmap(in->shm, SHM_SIZE);
+    chan_free(&in->ch);
+    free(in->tx.p);
+    free(in->rx);
+    free(in);
 }
 
 EXPORT void fmi2FreeInstance(fmi2Component c)
 {
-    Inst *in = c;
-    if (!in || in->magic != INST_MAGIC) return;
+    Inst *in = live_find(c);
+    if (!in) return;
+    live_remove(in);
+    if (in->owner != getpid()) { forget(in); return; }
     pthread_mutex_lock(&in->lock);
     if (in->pending && !in->dead) await_reply(in, in->pending, 10000);   /* its reply first */
     in->pending = 0;
     stop_server(in);
+    free_states(in);
     in->magic = 0;
     pthread_mutex_unlock(&in->lock);
     pthread_mutex_destroy(&in->lock);
@@ -192,7 +213,7 @@ SIMPLE(SetString, OP_SET_STRING, (fmi2Component c, cvr vr[], size_t n, const fmi
         fmi2Status st;                                                                  \
         if (!in) return fmi2Error;                                                      \
         put_vrs(in, vr, n);                                                             \
-        st = roundtrip(in, op, -1);                                                     \
+        st = roundtrip(in, op, in->timeout_ms);                                                     \
         for (size_t i = 0; !in->dead && i < n; i++) v[i] = GET(&in->rep);               \
         return call_end(in, in->dead || in->rep.bad ? fmi2Error : st);                       \
     }
@@ -208,7 +229,7 @@ GETV(GetString, OP_GET_STRING, fmi2String, get_str)   /* into the reply buffer: 
         fmi2Status st;                                                                  \
         if (!in) return fmi2Error;                                                      \
         put_i32(&in->tx, k);                                                            \
-        st = roundtrip(in, op, -1);                                                     \
+        st = roundtrip(in, op, in->timeout_ms);                                                     \
         if (!in->dead && v) *v = (T)GET(&in->rep);                                      \
         return call_end(in, in->dead || in->rep.bad ? fmi2Error : st);                       \
     }
@@ -239,11 +260,11 @@ EXPORT fmi2Status shipfmu_doStepAsync(fmi2Component c, fmi2Real t, fmi2Real h, f
 
 EXPORT fmi2Status shipfmu_doStepWait(fmi2Component c)
 {
-    Inst *in = c;
+    Inst *in = live_find(c);
     fmi2Status st = fmi2Error;
-    if (!in || in->magic != INST_MAGIC) return fmi2Error;
+    if (!in || !owned_here(in, OP_DO_STEP)) return fmi2Error;
     pthread_mutex_lock(&in->lock);
-    if (in->pending && !in->dead) st = await_reply(in, in->pending, -1);
+    if (in->pending && !in->dead) st = await_reply(in, in->pending, in->timeout_ms);
     else ilog(in, fmi2Error, "shipfmu: shipfmu_doStepWait: %s",
               in->dead ? in->why : "no shipfmu_doStepAsync in progress");
     in->pending = 0;

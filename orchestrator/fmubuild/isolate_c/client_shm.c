@@ -78,21 +78,36 @@ static int copy_reply(Inst *in, uint32_t len, int *kind, int *rop, char **pl, ui
     return 0;
 }
 
-/* Sleep until the reply is posted; every WATCH_MS drain output and check for the server's
- * death (socket EOF/HUP, kill(pid, 0)) and for the timeout.  0 posted, -1 gone (handled). */
+/* The model process gave no answer within the watchdog time: kill it, say so, lose the instance. */
+static void hung(Inst *in, int op, double waited)
+{
+    ilog(in, fmi2Error, "shipfmu: the model process (pid %d) did not answer fmi2%s within %.0f s "
+         "(SHIPFMU_TIMEOUT_S; it hangs or was stopped): killing it", (int)in->pid, op_name(op), waited);
+    kill_server(in);
+    died(in, op);
+}
+
+/* Wait until the reply is posted: first a short adaptive spin (shm.h; per op, since a GetReal
+ * answers in microseconds and a DoStep in milliseconds), then sleep; every WATCH_MS drain
+ * output and check for the server's death (socket EOF/HUP, kill(pid, 0)) and for the watchdog
+ * time.  0 posted, -1 gone (handled). */
 static int wait_posted(Inst *in, int op, int timeout_ms)
 {
-    int waited = 0;
+    double t0;
+    uint64_t spun;
+    if (shm_spin(&in->shm->rep, in->rep0, &in->spin_ns[op], &spun)) return 0;
+    t0 = mono_s();
     while (!shm_wait(&in->shm->rep, in->rep0, &in->shm->cli_wait, WATCH_MS)) {
+        double waited = mono_s() - t0;
         drain_output(in, 0, fmi2OK);
-        waited += WATCH_MS;
-        if (take_logs(in, 0) != 0 || (in->pid > 0 && kill(in->pid, 0) != 0) ||
-            (timeout_ms >= 0 && waited >= timeout_ms)) {
+        if (take_logs(in, 0) != 0 || (in->pid > 0 && kill(in->pid, 0) != 0)) {
             kill_server(in);
             died(in, op);
             return -1;
         }
+        if (timeout_ms >= 0 && waited * 1000.0 >= timeout_ms) { hung(in, op, waited); return -1; }
     }
+    shm_learn(&in->spin_ns[op], shm_now_ns() - spun);
     return 0;
 }
 

@@ -6,28 +6,50 @@
 #define _GNU_SOURCE
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "client.h"
 
-#define STATE_MAGIC 0x53544154u     /* "STAT" */
-typedef struct { unsigned magic; uint64_t remote; } State;
+/* On the instance's list (client.h).  `remote` first and never 0: a host that passes the state
+ * where its address belongs makes us read `remote` as the state, which is then not on the list. */
+struct State { uint64_t remote; State *next; };
 typedef const fmi2ValueReference cvr;
 
 /* ------------------------------------------------------------ FMU states */
 
-static State *state_of(fmi2FMUstate s)
+/* s as a live state of instance in, or NULL: a pointer comparison with those handed out, so a
+ * stray pointer (a freed state, another instance's, a host passing the state for its address)
+ * is never read through.  Caller holds the instance's lock. */
+static State *state_of(Inst *in, fmi2FMUstate s)
 {
-    State *p = s;
-    return p && p->magic == STATE_MAGIC ? p : NULL;
+    State *w;
+    for (w = in->states; w && (void *)w != s; w = w->next) {}
+    return w;
 }
 
-/* Wrap a server handle returned in the reply (reusing *s when it is one of ours). */
-static fmi2Status keep_state(Inst *in, fmi2Status st, fmi2FMUstate *s)
+static void unlink_state(Inst *in, State *p)
+{
+    for (State **w = &in->states; *w; w = &(*w)->next)
+        if (*w == p) { *w = p->next; break; }
+    free(p);
+}
+
+void free_states(Inst *in)
+{
+    while (in->states) unlink_state(in, in->states);
+}
+
+/* Wrap a server handle returned in the reply; a state of this instance in *s is reused (FMI),
+ * anything else in *s is overwritten, not read. */
+static fmi2Status keep_state(Inst *in, fmi2Status st, fmi2FMUstate *s, State *reuse)
 {
     uint64_t remote = get_u64(&in->rep);
-    State *p = state_of(*s);
+    State *p = reuse;
     if (in->dead || in->rep.bad || st > fmi2Warning || !remote) return st > fmi2Warning ? st : fmi2Error;
-    if (!p && !(p = calloc(1, sizeof *p))) return fmi2Error;
-    p->magic = STATE_MAGIC;
+    if (!p) {
+        if (!(p = calloc(1, sizeof *p))) return fmi2Error;
+        p->next = in->states;
+        in->states = p;
+    }
     p->remote = remote;
     *s = p;
     return st;
@@ -36,11 +58,12 @@ static fmi2Status keep_state(Inst *in, fmi2Status st, fmi2FMUstate *s)
 EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
 {
     Inst *in = call_begin(c, OP_GET_STATE);
-    State *p = s ? state_of(*s) : NULL;
+    State *p;
     if (!in) return fmi2Error;
     if (!s) return call_end(in, fmi2Error);
+    p = state_of(in, *s);
     put_u64(&in->tx, p ? p->remote : 0);        /* FMI: *s already set = reuse it */
-    return call_end(in, keep_state(in, roundtrip(in, OP_GET_STATE, -1), s));
+    return call_end(in, keep_state(in, roundtrip(in, OP_GET_STATE, in->timeout_ms), s, p));
 }
 
 EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s)
@@ -48,18 +71,18 @@ EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], s
     Inst *in = call_begin(c, OP_DESERIALIZE);
     if (!in) return fmi2Error;
     if (!s || (!b && n) || n > IPC_MAX) return call_end(in, fmi2Error);
-    *s = NULL;
     put_u32(&in->tx, (uint32_t)n);
     put(&in->tx, b, n);
-    return call_end(in, keep_state(in, roundtrip(in, OP_DESERIALIZE, -1), s));
+    return call_end(in, keep_state(in, roundtrip(in, OP_DESERIALIZE, in->timeout_ms), s, NULL));
 }
 
 /* The calls that name an existing state: its server handle is the first field. */
 static Inst *begin_state(fmi2Component c, int op, fmi2FMUstate s, State **p)
 {
     Inst *in = call_begin(c, op);
-    if (in && !(*p = state_of(s))) {
-        ilog(in, fmi2Error, "shipfmu: fmi2%s: not an FMU state of this FMU", op_name(op));
+    if (in && !(*p = state_of(in, s))) {
+        ilog(in, fmi2Error, "shipfmu: fmi2%s: %p is not a live FMU state of this instance "
+             "(freed, another instance's, or not a state)", op_name(op), s);
         call_end(in, fmi2Error);
         return NULL;
     }
@@ -71,20 +94,21 @@ EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
 {
     State *p;
     Inst *in = begin_state(c, OP_SET_STATE, s, &p);
-    return in ? call_end(in, roundtrip(in, OP_SET_STATE, -1)) : fmi2Error;
+    return in ? call_end(in, roundtrip(in, OP_SET_STATE, in->timeout_ms)) : fmi2Error;
 }
 
+/* A stray *s is refused and left as it is (it may be the host's own data, not ours to clear). */
 EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
 {
     State *p;
     Inst *in;
     fmi2Status st;
     if (!s || !*s) return fmi2OK;                /* FMI: NULL is ignored */
-    if ((in = begin_state(c, OP_FREE_STATE, *s, &p))) st = call_end(in, roundtrip(in, OP_FREE_STATE, -1));
-    else st = fmi2Error;                         /* not a state of this instance (reason logged) */
-    if ((p = state_of(*s))) { p->magic = 0; free(p); }   /* ours even if the server is gone */
+    if (!(in = begin_state(c, OP_FREE_STATE, *s, &p))) return fmi2Error;   /* reason logged */
+    st = in->dead ? fmi2OK : roundtrip(in, OP_FREE_STATE, in->timeout_ms);
+    unlink_state(in, p);                         /* ours even if the server is gone */
     *s = NULL;
-    return st;
+    return call_end(in, st);
 }
 
 EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *size)
@@ -93,7 +117,7 @@ EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, si
     Inst *in = begin_state(c, OP_STATE_SIZE, s, &p);
     fmi2Status st;
     if (!in) return fmi2Error;
-    st = roundtrip(in, OP_STATE_SIZE, -1);
+    st = roundtrip(in, OP_STATE_SIZE, in->timeout_ms);
     if (!in->dead && size) *size = (size_t)get_u64(&in->rep);
     return call_end(in, in->dead || in->rep.bad ? fmi2Error : st);
 }
@@ -107,11 +131,11 @@ EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byt
     const void *data;
     if (!in) return fmi2Error;
     put_u64(&in->tx, size);
-    st = roundtrip(in, OP_SERIALIZE, -1);
+    st = roundtrip(in, OP_SERIALIZE, in->timeout_ms);
     if (in->dead) return call_end(in, fmi2Error);
     n = get_u32(&in->rep);
     data = get(&in->rep, n);
-    if (!data || n > size) return call_end(in, fmi2Error);
+    if (!data || n > size || (!b && n)) return call_end(in, fmi2Error);
     memcpy(b, data, n);
     return call_end(in, st);
 }
@@ -123,8 +147,8 @@ EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byt
 #define UNSUPPORTED(name, params)                                                       \
     EXPORT fmi2Status fmi2##name params                                                 \
     {                                                                                   \
-        Inst *in = c;                                                                   \
-        if (in && in->magic == INST_MAGIC)                                              \
+        Inst *in = live_find(c);                                                        \
+        if (in && in->owner == getpid())                                                \
             ilog(in, fmi2Error, "shipfmu: fmi2" #name " is not supported by this FMU"); \
         return fmi2Error;                                                               \
     }
@@ -141,5 +165,5 @@ UNSUPPORTED(GetRealOutputDerivatives, (fmi2Component c, cvr vr[], size_t n, cons
 EXPORT fmi2Status shipfmu_ping(fmi2Component c)
 {
     Inst *in = call_begin(c, OP_PING);
-    return in ? call_end(in, roundtrip(in, OP_PING, -1)) : fmi2Error;
+    return in ? call_end(in, roundtrip(in, OP_PING, in->timeout_ms)) : fmi2Error;
 }

@@ -104,9 +104,15 @@ static void *watchdog(void *arg)
 static int next_request(Chan *ch, int *kind, int *op, char **payload, uint32_t *len)
 {
     static uint32_t last;
+    static uint32_t spin_ns[OP_COUNT];           /* keyed by the request answered last */
+    static int prev;
     if (g_shm) {
         uint32_t n;
-        shm_wait(&g_shm->req, last, &g_shm->srv_wait, -1);  /* host death: watchdog, pdeathsig */
+        uint64_t t0;
+        if (!shm_spin(&g_shm->req, last, &spin_ns[prev], &t0)) {   /* then sleep; host death: */
+            shm_wait(&g_shm->req, last, &g_shm->srv_wait, -1);     /* watchdog, pdeathsig */
+            shm_learn(&spin_ns[prev], shm_now_ns() - t0);
+        }
         last = LOAD(&g_shm->req);
         if ((n = LOAD(&g_shm->len)) != 0) {
             uint32_t hl;
@@ -115,6 +121,7 @@ static int next_request(Chan *ch, int *kind, int *op, char **payload, uint32_t *
             if (hl != n - IPC_HDR) return 0;
             *kind = (unsigned char)g_shm->data[4];
             *op = (unsigned char)g_shm->data[5];
+            prev = *op < OP_COUNT ? *op : 0;
             *payload = g_shm->data + IPC_HDR;
             *len = hl;
             return 1;

@@ -11,6 +11,14 @@
  * Lost wake-ups are excluded by the usual flag protocol: the waiter announces itself (`*_wait`)
  * and re-checks the sequence number, the waker bumps the number and wakes only if announced;
  * FUTEX_WAIT itself re-checks the number atomically.  Everything is seq_cst.
+ *
+ * Spin before sleeping: waking a sleeping process on an idle core costs tens of microseconds
+ * (the core leaves its idle state), far more than a GetReal's whole round trip.  So each side
+ * first polls the number for a short while (shm_spin), then sleeps on the futex as before.  The
+ * spin is bounded (SPIN_MAX_NS) and adaptive (shm_learn): its budget is twice the wait last seen
+ * for the same kind of call (the client keys it by the request, the server by the request it
+ * answered last), so a wait that is always long (a DoStep of milliseconds, the master busy with
+ * other FMUs) soon spins only SPIN_MIN_NS, and one that is short is caught without a sleep.
  */
 #ifndef SHIPFMU_SHM_H
 #define SHIPFMU_SHM_H
@@ -52,6 +60,42 @@ static inline int shm_wait(uint32_t *seq, uint32_t old, uint32_t *flag, int time
         if (r < 0 && errno == ETIMEDOUT) return LOAD(seq) != old;
     }
     return 1;
+}
+
+#define SPIN_MIN_NS 500u
+#define SPIN_MAX_NS 50000u
+
+static inline uint64_t shm_now_ns(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (uint64_t)t.tv_sec * 1000000000u + (uint64_t)t.tv_nsec;
+}
+
+static inline void shm_relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+/* The next budget after a wait of `took` ns: twice it if that was within reach, else half. */
+static inline void shm_learn(uint32_t *budget, uint64_t took)
+{
+    uint64_t b = took <= SPIN_MAX_NS ? 2 * took : *budget / 2;
+    *budget = (uint32_t)(b < SPIN_MIN_NS ? SPIN_MIN_NS : b > SPIN_MAX_NS ? SPIN_MAX_NS : b);
+}
+
+/* Poll *seq for a change for at most *budget ns (0 = not learned yet: SPIN_MAX_NS).  1 if it
+ * changed; 0 if not (the caller sleeps, then calls shm_learn with the whole wait). */
+static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget, uint64_t *t0)
+{
+    uint64_t limit = *budget ? *budget : SPIN_MAX_NS, now = *t0 = shm_now_ns();
+    for (unsigned i = 1;; i++) {
+        if (LOAD(seq) != old) { shm_learn(budget, shm_now_ns() - *t0); return 1; }
+        shm_relax();
+        if (!(i & 15) && (now = shm_now_ns()) - *t0 >= limit) return 0;
+    }
 }
 
 /* Publish: *seq += 1, wake the other side if it sleeps on it. */

@@ -9,11 +9,49 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/prctl.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 #include "client.h"
+
+extern char **environ;
+
+/* The host variables that change a model's numerics or threading and so must reach the model
+ * process (docs/fmi-tools.md section 1): BLAS/LAPACK kernels and threads (OpenBLAS also reads
+ * GOTO_*, from its GotoBLAS origin; BLIS, MKL), OpenMP runtimes (GNU, LLVM/Intel), numpy's CPU
+ * dispatch (NPY_DISABLE_CPU_FEATURES ...) and numexpr.  Nothing else of the host's environment
+ * crosses: no LD_*, no PYTHON*, no HOME. */
+static const char *const KEEP[] = { "OPENBLAS_", "GOTO", "BLIS_", "MKL_", "OMP_",
+                                    "GOMP_", "KMP_", "NPY_", "NUMEXPR_", NULL };
+
+static int kept(const char *var)
+{
+    for (int i = 0; KEEP[i]; i++)
+        if (strncmp(var, KEEP[i], strlen(KEEP[i])) == 0 && strchr(var, '=')) return 1;
+    return 0;
+}
+
+/* The model process's environment: PATH, then copies of the kept variables of the host (taken
+ * now, in the instantiating thread: the child only reads this array).  NULL if out of memory. */
+char **model_env(void)
+{
+    size_t n = 0, k = 0;
+    char **env;
+    for (char **e = environ; e && *e; e++) n += kept(*e);
+    if (!(env = calloc(n + 2, sizeof *env))) return NULL;
+    if (!(env[k++] = strdup("PATH=/usr/bin:/bin"))) { free(env); return NULL; }
+    for (char **e = environ; e && *e && k < n + 1; e++)
+        if (kept(*e) && !(env[k++] = strdup(*e))) { free_env(env); return NULL; }
+    return env;
+}
+
+void free_env(char **env)
+{
+    for (char **e = env; e && *e; e++) free(*e);
+    free(env);
+}
 
 /* In the forked child: async-signal-safe calls only, then exec.  Never returns. */
 static void child(const Spawn *s)
@@ -58,6 +96,7 @@ static void do_spawn(Spawn *s)
     s->pid = pid;
 }
 
+static pthread_mutex_t g_sp_one = PTHREAD_MUTEX_INITIALIZER;   /* one request at a time */
 static pthread_mutex_t g_sp_mu = PTHREAD_MUTEX_INITIALIZER;
 static pthread_cond_t g_sp_cv = PTHREAD_COND_INITIALIZER;
 static Spawn *g_sp_req;                         /* pending request, NULL when idle */
@@ -79,9 +118,8 @@ static void *spawner(void *arg)
 /* Hand `s` to the spawner thread (started on first use, all signals blocked). */
 int spawn(Spawn *s)
 {
-    static pthread_mutex_t one = PTHREAD_MUTEX_INITIALIZER;   /* one request at a time */
     int rc = 0;
-    pthread_mutex_lock(&one);
+    pthread_mutex_lock(&g_sp_one);
     pthread_mutex_lock(&g_sp_mu);
     if (!g_sp_started) {
         pthread_t t;
@@ -101,8 +139,19 @@ int spawn(Spawn *s)
         g_sp_done = 0;
     }
     pthread_mutex_unlock(&g_sp_mu);
-    pthread_mutex_unlock(&one);
+    pthread_mutex_unlock(&g_sp_one);
     if (rc) s->err = rc;
     return s->pid > 0 ? 0 : -1;
 }
 
+
+/* In a forked child (client_live.c's fork handler): the spawner thread and whatever thread held
+ * these locks exist in the parent only.  Start with no spawner; the next spawn() makes one. */
+void spawn_after_fork(void)
+{
+    pthread_mutex_init(&g_sp_one, NULL);
+    pthread_mutex_init(&g_sp_mu, NULL);
+    pthread_cond_init(&g_sp_cv, NULL);
+    g_sp_req = NULL;
+    g_sp_done = g_sp_started = 0;
+}

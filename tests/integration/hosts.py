@@ -1,0 +1,54 @@
+"""Helpers of the host tests (tests/integration/test_hostile_hosts.py): the C test host, the
+environment a non-Python host needs for a plain FMU, unzipped FMUs of either kind."""
+import shutil
+import subprocess
+import sys
+import sysconfig
+import zipfile
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+NATIVE = REPO / "tests" / "native"
+LOADER_C = REPO / "orchestrator" / "fmubuild" / "loader_c"
+ISOHOST_C = ("isohost.c", "isohost_cmds.c", "isohost_more.c", "isohost_hostile.c")
+
+
+def compile_isohost(folder: Path) -> Path:
+    """tests/native/isohost (no Python in it), compiled into folder; skips without a compiler."""
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        pytest.skip("no C compiler for the test host")
+    exe = folder / "isohost"
+    subprocess.run([cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}",
+                    "-o", str(exe), *(str(NATIVE / f) for f in ISOHOST_C), "-ldl", "-pthread"],
+                   check=True, capture_output=True, text=True)
+    return exe
+
+
+def plain_env() -> dict:
+    """What a non-Python host needs for a plain FMU (docs/fmi-tools.md section 1)."""
+    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
+    return {"LD_PRELOAD": str(libpython), "PYTHONHOME": sys.base_prefix,
+            "PYTHONPATH": sysconfig.get_path("purelib")}
+
+
+def built(kind: str, name: str) -> Path:
+    """The .fmu of `name`, plain or standalone (skips without the standalone toolchain)."""
+    from orchestrator.fmubuild.build import ensure_built
+    if kind == "plain":
+        return ensure_built(name)
+    from orchestrator.core.errors import BadInput
+    from orchestrator.fmubuild import standalone
+    try:
+        standalone.check_toolchain()
+    except BadInput as exc:
+        pytest.skip(str(exc))
+    return standalone.build_standalone(name)
+
+
+def unzip(fmu: Path, folder: Path) -> Path:
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(folder)
+    return folder
