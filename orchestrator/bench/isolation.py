@@ -9,7 +9,11 @@ Every pair is measured side by side in one run, so both see the same machine loa
   them; one step is what a master does: fmi2SetReal of the inputs, fmi2DoStep, fmi2GetReal of one
   output. Median per round; the ratio isolated / plain (targets: hull <= 1.15, controller <= 1.6).
 * **Round trip of one call**: median of 2000 ``shipfmu_ping`` (an empty request and reply, no
-  model code) and of 2000 one-value fmi2GetReal, isolated and plain, in that host.
+  model code) and of 2000 one-value fmi2GetReal, isolated and plain, in that host (target for
+  the isolated one-value get on an idle machine: <= 10 us).
+* **Idle and loaded**: the two rows above twice, once as the machine is and once with a busy
+  process beside the host (one core kept at 100 %, :func:`_busy_core`): waking a sleeping
+  process costs far more on an idle machine, where cores sleep, than on a loaded one.
 * **Memory**: Rss and private (clean + dirty) memory of the controller's and the hull's model
   process (``/proc/<pid>/smaps_rollup``), and the host's Rss.
 * **Jacobi**: our master on ``ssp/track_3dof.json`` with the standalone FMUs, Jacobi, stepping time
@@ -34,6 +38,7 @@ import sys
 import sysconfig
 import tempfile
 import zipfile
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Dict, List, Tuple
 
@@ -74,11 +79,26 @@ def _mode_a_env() -> Dict[str, str]:
     return dict(os.environ, LD_PRELOAD=str(lib), PYTHONPATH=os.pathsep.join([site, str(PACKAGE_DIR.parent)]))
 
 
-def _host_rows(host: Path, name: str, tmp: Path) -> List[Row]:
+@contextmanager
+def _busy_core(on: bool):
+    """While active (if ``on``): a child process that keeps one core busy (an empty loop)."""
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if on else None
+    try:
+        yield
+    finally:
+        if busy is not None:
+            busy.kill()
+            busy.wait()
+
+
+def _host_rows(host: Path, name: str, tmp: Path, load: str) -> List[Row]:
     from orchestrator.fmubuild.build import ensure_built
     from orchestrator.fmubuild.standalone import build_standalone
-    plain = _unzip(ensure_built(name), tmp / f"{name}_plain")
-    alone = _unzip(build_standalone(name), tmp / f"{name}_standalone")
+    plain = tmp / f"{name}_plain"
+    alone = tmp / f"{name}_standalone"
+    if not plain.is_dir():
+        _unzip(ensure_built(name), plain)
+        _unzip(build_standalone(name), alone)
     sets, out = CASES[name]
     r = subprocess.run([str(host), "bench", str(ROUNDS), str(STEPS[name]), "0.05", sets, out, str(plain), str(alone)],
                        capture_output=True, text=True, timeout=1800, env=_mode_a_env())
@@ -89,6 +109,7 @@ def _host_rows(host: Path, name: str, tmp: Path) -> List[Row]:
     child = re.search(r"^child \d+ rss_kb (\d+) pss_kb \d+ private_kb (\d+)$", r.stdout, re.M)
     host_rss = re.search(r"^host rss_kb (\d+)$", r.stdout, re.M)
     p, a = fmu[0], fmu[1]
+    name = f"{name} [{load}]"
     return [(f"{name}: per step, plain in-process (libpython preloaded)", p["step_us"], "us"),
             (f"{name}: per step, standalone in its own process", a["step_us"], "us"),
             (f"{name}: per-step ratio isolated / plain", a["step_us"] / p["step_us"], "x"),
@@ -158,8 +179,10 @@ def run_benchmarks() -> List[Row]:
     rows: List[Row] = []
     with tempfile.TemporaryDirectory(prefix="isolation_bench_") as tmp:
         host = _compile(Path(tmp))
-        for name in CASES:
-            rows += _host_rows(host, name, Path(tmp))
+        for load in ("idle", "loaded: one busy core beside it"):
+            with _busy_core(load != "idle"):
+                for name in CASES:
+                    rows += _host_rows(host, name, Path(tmp), load)
         rows += _jacobi_rows(Path(tmp))
         rows += _libcosim_rows(Path(tmp))
     return rows

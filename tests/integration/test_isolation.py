@@ -247,16 +247,35 @@ def test_valgrind_c_host_has_no_invalid_access(isohost, unzipped, tmp_path, case
     assert "Invalid read" not in r.stderr and "Invalid write" not in r.stderr
 
 
+def _track_3dof(tmp_path, kind, algorithm, env=None):
+    cmd = [sys.executable, "-m", "orchestrator", "run", "track_3dof", "--stop-time", "0.5",
+           "--algorithm", algorithm, "--out", str(tmp_path / kind), "--no-plots", "--quiet"]
+    r = subprocess.run(cmd + (["--standalone"] if kind == "standalone" else []), capture_output=True,
+                       text=True, cwd=REPO, timeout=600, env=env)
+    assert r.returncode == 0, r.stderr[-2000:]
+    return (tmp_path / kind / "results.csv").read_text()
+
+
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
 def test_run_standalone_gives_the_plain_trajectory(fmus, tmp_path, algorithm):
     """``run --standalone``: FMUs named by name are the standalone builds; under Jacobi their
     steps go through shipfmu_doStepAsync/Wait. Same binaries, same call order: bit for bit."""
-    got = {}
-    for kind in ("plain", "standalone"):
-        cmd = [sys.executable, "-m", "orchestrator", "run", "track_3dof", "--stop-time", "0.5",
-               "--algorithm", algorithm, "--out", str(tmp_path / kind), "--no-plots", "--quiet"]
-        r = subprocess.run(cmd + (["--standalone"] if kind == "standalone" else []), capture_output=True,
-                           text=True, cwd=REPO, timeout=600)
-        assert r.returncode == 0, r.stderr[-2000:]
-        got[kind] = (tmp_path / kind / "results.csv").read_text()
+    got = {kind: _track_3dof(tmp_path, kind, algorithm) for kind in ("plain", "standalone")}
     assert got["standalone"] == got["plain"] and got["plain"].count("\n") == 12   # header + t = 0 .. 0.5
+
+
+#: OPENBLAS_CORETYPE values: none (OpenBLAS detects the processor) and Prescott (SSE3 kernels, which
+#: every x86-64 runs): a model process without the host's variable would pick another kernel
+CORETYPES = (None, "Prescott")
+
+
+@pytest.mark.parametrize("coretype", CORETYPES)
+def test_standalone_is_bit_identical_with_and_without_openblas_variables(fmus, tmp_path, coretype):
+    """The model process gets the host's OPENBLAS_* (and the other numerics variables of
+    docs/fmi-tools.md section 1): plain (in the host) and standalone (own process) agree bit for
+    bit whatever the host sets. Before, a machine that set OPENBLAS_CORETYPE failed this."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("OPENBLAS_")}
+    if coretype:
+        env["OPENBLAS_CORETYPE"] = coretype
+    got = {kind: _track_3dof(tmp_path, kind, "gauss-seidel", env) for kind in ("plain", "standalone")}
+    assert got["standalone"] == got["plain"] and got["plain"].count("\n") == 12

@@ -1,6 +1,7 @@
-"""The installable package: every package listed in pyproject.toml, and the wheel carries the data
-that a run needs without the checkout (shipped wiring files and schemas, fixture FMU scripts, the
-loader's C sources, the hydrodynamic database). CI also installs the wheel and runs a scenario."""
+"""The installable package: every package listed in pyproject.toml, and the wheel carries exactly
+the tracked files of the packages (shipped wiring files and schemas, fixture FMU scripts, the
+loader's and the process client's C sources, the hydrodynamic database). CI also installs the
+wheel, runs a scenario and builds and runs the standalone FMUs from it."""
 import shutil
 import subprocess
 import sys
@@ -57,8 +58,27 @@ def test_the_wheel_carries_what_a_run_needs(wheel):
     assert shipped <= wheel, sorted(shipped - wheel)
     fixtures = {f"orchestrator/fmubuild/fixture_fmus/{p.name}" for p in (REPO / "orchestrator/fmubuild/fixture_fmus").glob("*.py")}
     assert fixtures <= wheel, sorted(fixtures - wheel)
-    loader = {f"orchestrator/fmubuild/loader_c/{p.name}" for p in (REPO / "orchestrator/fmubuild/loader_c").iterdir()
-              if p.suffix in (".c", ".h")}
-    assert loader <= wheel, sorted(loader - wheel)
+    for native in ("loader_c", "isolate_c"):           # build --standalone compiles both
+        sources = {f"orchestrator/fmubuild/{native}/{p.name}" for p in (REPO / "orchestrator/fmubuild" / native).iterdir()
+                   if p.suffix in (".c", ".h")}
+        assert sources and sources <= wheel, sorted(sources - wheel)
     assert "fmus/common/hydrodb/data/barge_hydrodb.npz" in wheel
     assert not any(n.startswith(("tests/", "build/", "results/", "ssp/")) for n in wheel)
+
+
+def _tracked():
+    """The tracked files of the packages, by their place in the wheel (ssp/ is orchestrator/ssp/)."""
+    if shutil.which("git") is None or not (REPO / ".git").exists():
+        pytest.skip("not a git checkout")
+    r = subprocess.run(["git", "ls-files", "orchestrator", "fmus", "ssp"], cwd=REPO, capture_output=True,
+                       text=True, check=True)
+    return {("orchestrator/" + f) if f.startswith("ssp/") else f for f in r.stdout.split()}
+
+
+def test_the_wheel_holds_exactly_the_tracked_files_of_the_packages(wheel):
+    """One package-data rule takes every source: a new C file or data file cannot be left out of
+    the wheel (as the process client's sources once were), and nothing untracked slips in."""
+    packaged = {n for n in wheel if n.startswith(("orchestrator/", "fmus/"))}
+    tracked = _tracked()
+    assert tracked - packaged == set(), sorted(tracked - packaged)
+    assert packaged - tracked == set(), sorted(packaged - tracked)
