@@ -7,6 +7,7 @@ host tests/native/isohost (commands of tests/native/isohost_hostile.c) with an e
 numbers: 0 fmi2OK, 3 fmi2Error.
 """
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -87,3 +88,30 @@ def test_forked_python_host_child_instantiates_and_cannot_move_the_parents_model
     else:                                               # in-process: the child's own copy
         assert got["inherited"]["outcome"][0] == "ok", got
     assert got["children_alive"] == 0
+
+
+def _fmu_memory_errors(log: str):
+    """tests/integration/test_memory_safety.py's filter: invalid reads/writes/frees whose stacks
+    pass through an FMU binary (the interpreter's and the dynamic loader's own noise left out)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("memory_safety", Path(__file__).with_name("test_memory_safety.py"))
+    memory_safety = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(memory_safety)
+    return memory_safety.fmu_memory_errors(log)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_stray_pointers_under_valgrind_read_nothing_they_should_not(isohost, controller, kind, tmp_path):
+    """memcheck on the host process (the loader and pythonfmu, or the process client, in it): no
+    invalid read, write or free in an FMU binary while the stray states and instances are refused
+    (before the plain loader had its registry, the freed instance was read and written)."""
+    if shutil.which("valgrind") is None:
+        pytest.skip("valgrind is not installed")
+    log = tmp_path / "vg.log"
+    full = dict(plain_env() if kind == "plain" else {}, PYTHONMALLOC="malloc")
+    r = subprocess.run(["env", "-i", *[f"{k}={v}" for k, v in full.items()], "valgrind", f"--log-file={log}",
+                        "--num-callers=30", str(isohost), "stray", str(controller(kind))],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0 and r.stdout.rstrip().endswith("done"), r.stderr[-3000:]
+    text = log.read_text(errors="replace")
+    assert "ERROR SUMMARY" in text and _fmu_memory_errors(text) == []

@@ -56,6 +56,7 @@ static char g_error[1024];       /* reason for g_state == -1 */
 static void *g_fn[F_COUNT];      /* pythonfmu's entry points (NULL = missing) */
 static void (*g_finalize)(void); /* pythonfmu's finalizePythonInterpreter */
 static int g_live;               /* live instances (guarded by g_lock) */
+static Inst *g_insts;            /* and their list, through next_live (guarded by g_lock) */
 
 /* Remember a fatal set-up error (caller holds g_lock). */
 int fail(const char *fmt, ...)
@@ -70,10 +71,19 @@ int fail(const char *fmt, ...)
 
 const char *loader_error(void) { return g_error; }
 
-void count_live(int delta)
+/* The registry of live instances: a host's fmi2Component is looked up here by pointer value
+ * before anything reads through it (a freed instance, another FMU's, garbage: NULL). */
+void set_live(Inst *in, int live)
 {
     pthread_mutex_lock(&g_lock);
-    g_live += delta;
+    if (live) {
+        in->next_live = g_insts;
+        g_insts = in;
+        g_live++;
+    } else {
+        for (Inst **p = &g_insts; *p; p = &(*p)->next_live)
+            if (*p == in) { *p = in->next_live; g_live--; break; }
+    }
     pthread_mutex_unlock(&g_lock);
 }
 
@@ -132,8 +142,11 @@ int loader_setup(const char *resources)
 
 Inst *inst_of(fmi2Component c)
 {
-    Inst *in = c;
-    return (in && in->magic == INST_MAGIC) ? in : NULL;
+    Inst *in;
+    pthread_mutex_lock(&g_lock);
+    for (in = g_insts; in && (void *)in != c; in = in->next_live) {}
+    pthread_mutex_unlock(&g_lock);
+    return in;
 }
 
 /* pythonfmu's entry i, or NULL after logging why through the instance. */

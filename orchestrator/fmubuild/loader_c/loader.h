@@ -34,8 +34,9 @@ typedef struct State {           /* what the host gets as fmi2FMUstate */
     fmi2FMUstate py;             /* pythonfmu's state (a Python object) */
 } State;
 
-typedef struct {                 /* what the host gets as fmi2Component */
+typedef struct Inst {            /* what the host gets as fmi2Component */
     unsigned magic;
+    struct Inst *next_live;      /* the registry of live instances (loader.c) */
     fmi2Component inner;         /* pythonfmu's component */
     fmi2CallbackFunctions host;  /* copy of the host's callbacks */
     fmi2CallbackFunctions mine;  /* given to pythonfmu: our logger, environment = this Inst */
@@ -56,10 +57,10 @@ int fail(const char *fmt, ...);                    /* remember a set-up error */
 int loader_setup(const char *resources);           /* once per process; 0 or -1 (reason: */
 const char *loader_error(void);                    /*   this) */
 void *target(Inst *in, int i);                     /* pythonfmu's entry i, or NULL (logged) */
-Inst *inst_of(fmi2Component c);
+Inst *inst_of(fmi2Component c);                   /* c if it is a live instance, else NULL */
 Inst *usable(fmi2Component c, const char *fn);     /* NULL (logged) if the call may not go on */
 fmi2Status settle(Inst *in, fmi2Status st);        /* status the host gets */
-void count_live(int delta);
+void set_live(Inst *in, int live);                 /* enter (1) / leave (0) the registry */
 
 /* loader_log.c */
 void host_log(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st,

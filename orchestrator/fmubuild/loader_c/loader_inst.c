@@ -132,7 +132,7 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
         free(in);
         return NULL;
     }
-    count_live(1);
+    set_live(in, 1);
     return in;
 }
 
@@ -141,6 +141,7 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     Inst *in = inst_of(c);
     void (*fn)(fmi2Component);
     if (!in) return;
+    set_live(in, 0);                /* no other call finds it from now on */
     states_free(in);
     *(void **)&fn = target(in, F_FreeInstance);
     /* After fmi2Fatal pythonfmu's component holds dangling Python pointers (it released them
@@ -149,5 +150,4 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     log_free(in);
     in->magic = 0;
     free(in);
-    count_live(-1);
 }
