@@ -88,6 +88,7 @@ void live_add(Inst *in);
 void live_remove(Inst *in);
 Inst *live_find(fmi2Component c);     /* the instance, or NULL: not one of ours (now) */
 int owned_here(Inst *in, int op);     /* 1, or 0 with the refusal logged (forked child) */
+pid_t this_process(void);            /* getpid(), kept (and renewed after fork) */
 void spawn_after_fork(void);          /* spawn.c: the spawner thread is gone in a child */
 int env_timeout_ms(void);             /* SHIPFMU_TIMEOUT_S, default DEFAULT_TIMEOUT_S */
 void free_states(Inst *in);           /* client_state.c: the host handles of a freed instance */

@@ -117,7 +117,7 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
     if (cb) in->cb = *cb;
     snprintf(in->name, sizeof in->name, "%s", name ? name : "");
     in->ch.fd = in->out_fd = -1;
-    in->owner = getpid();
+    in->owner = this_process();
     in->timeout_ms = env_timeout_ms();
     if (own_location(dir, sizeof dir, id, sizeof id) != 0) {
         ilog(in, fmi2Error, "shipfmu: fmi2Instantiate: cannot find this library's own folder");
@@ -167,7 +167,7 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     Inst *in = live_find(c);
     if (!in) return;
     live_remove(in);
-    if (in->owner != getpid()) { forget(in); return; }
+    if (in->owner != this_process()) { forget(in); return; }
     pthread_mutex_lock(&in->lock);
     if (in->pending && !in->dead) await_reply(in, in->pending, 10000);   /* its reply first */
     in->pending = 0;

@@ -23,6 +23,10 @@
 
 static pthread_mutex_t g_live_mu = PTHREAD_MUTEX_INITIALIZER;
 static Inst *g_live;                        /* singly linked through next_live */
+static pid_t g_pid;                         /* this process (getpid() is a system call: kept,
+                                             * and renewed by the fork handler below) */
+
+pid_t this_process(void) { return g_pid ? g_pid : (g_pid = getpid()); }
 
 void live_add(Inst *in)
 {
@@ -51,7 +55,7 @@ Inst *live_find(fmi2Component c)
 
 int owned_here(Inst *in, int op)
 {
-    if (in->owner == getpid()) return 1;
+    if (in->owner == this_process()) return 1;
     ilog(in, fmi2Error, "shipfmu: fmi2%s refused: this instance belongs to process %d (the host "
          "forked after instantiating it); instantiate the FMU anew in this process",
          op_name(op), (int)in->owner);
@@ -78,10 +82,12 @@ static void after_fork_parent(void) { pthread_mutex_unlock(&g_live_mu); }
 static void after_fork_child(void)
 {
     pthread_mutex_init(&g_live_mu, NULL);   /* only the forking thread exists: start afresh */
+    g_pid = getpid();
     spawn_after_fork();
 }
 
 __attribute__((constructor)) static void register_fork_handlers(void)
 {
+    g_pid = getpid();
     pthread_atfork(before_fork, after_fork_parent, after_fork_child);
 }

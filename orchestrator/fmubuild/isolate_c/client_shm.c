@@ -94,8 +94,7 @@ static void hung(Inst *in, int op, double waited)
 static int wait_posted(Inst *in, int op, int timeout_ms)
 {
     double t0;
-    uint64_t spun;
-    if (shm_spin(&in->shm->rep, in->rep0, &in->spin_ns[op], &spun)) return 0;
+    if (shm_spin(&in->shm->rep, in->rep0, &in->spin_ns[op])) return 0;
     t0 = mono_s();
     while (!shm_wait(&in->shm->rep, in->rep0, &in->shm->cli_wait, WATCH_MS)) {
         double waited = mono_s() - t0;
@@ -107,7 +106,6 @@ static int wait_posted(Inst *in, int op, int timeout_ms)
         }
         if (timeout_ms >= 0 && waited * 1000.0 >= timeout_ms) { hung(in, op, waited); return -1; }
     }
-    shm_learn(&in->spin_ns[op], shm_now_ns() - spun);
     return 0;
 }
 

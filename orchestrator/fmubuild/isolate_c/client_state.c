@@ -148,7 +148,7 @@ EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byt
     EXPORT fmi2Status fmi2##name params                                                 \
     {                                                                                   \
         Inst *in = live_find(c);                                                        \
-        if (in && in->owner == getpid())                                                \
+        if (in && in->owner == this_process())                                                \
             ilog(in, fmi2Error, "shipfmu: fmi2" #name " is not supported by this FMU"); \
         return fmi2Error;                                                               \
     }

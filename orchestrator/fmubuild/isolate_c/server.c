@@ -108,11 +108,8 @@ static int next_request(Chan *ch, int *kind, int *op, char **payload, uint32_t *
     static int prev;
     if (g_shm) {
         uint32_t n;
-        uint64_t t0;
-        if (!shm_spin(&g_shm->req, last, &spin_ns[prev], &t0)) {   /* then sleep; host death: */
-            shm_wait(&g_shm->req, last, &g_shm->srv_wait, -1);     /* watchdog, pdeathsig */
-            shm_learn(&spin_ns[prev], shm_now_ns() - t0);
-        }
+        if (!shm_spin(&g_shm->req, last, &spin_ns[prev]))       /* then sleep; host death: */
+            shm_wait(&g_shm->req, last, &g_shm->srv_wait, -1);  /* watchdog, pdeathsig */
         last = LOAD(&g_shm->req);
         if ((n = LOAD(&g_shm->len)) != 0) {
             uint32_t hl;

@@ -15,10 +15,11 @@
  * Spin before sleeping: waking a sleeping process on an idle core costs tens of microseconds
  * (the core leaves its idle state), far more than a GetReal's whole round trip.  So each side
  * first polls the number for a short while (shm_spin), then sleeps on the futex as before.  The
- * spin is bounded (SPIN_MAX_NS) and adaptive (shm_learn): its budget is twice the wait last seen
- * for the same kind of call (the client keys it by the request, the server by the request it
- * answered last), so a wait that is always long (a DoStep of milliseconds, the master busy with
- * other FMUs) soon spins only SPIN_MIN_NS, and one that is short is caught without a sleep.
+ * spin is bounded (SPIN_MAX_NS) and adaptive (shm_spin): its budget is twice the last wait it
+ * caught for the same kind of call (the client keys it by the request, the server by the request
+ * it answered last), and halves at each wait it did not catch, so a wait that is always long (a
+ * DoStep of milliseconds, the master busy with other FMUs) or a machine whose cores are all busy
+ * soon spins only SPIN_MIN_NS, and a short wait on free cores is caught without a sleep.
  */
 #ifndef SHIPFMU_SHM_H
 #define SHIPFMU_SHM_H
@@ -79,23 +80,30 @@ static inline void shm_relax(void)
 #endif
 }
 
-/* The next budget after a wait of `took` ns: twice it if that was within reach, else half. */
-static inline void shm_learn(uint32_t *budget, uint64_t took)
-{
-    uint64_t b = took <= SPIN_MAX_NS ? 2 * took : *budget / 2;
-    *budget = (uint32_t)(b < SPIN_MIN_NS ? SPIN_MIN_NS : b > SPIN_MAX_NS ? SPIN_MAX_NS : b);
-}
+#define SPIN_PROBE 64u          /* every 64th wait spins SPIN_MAX_NS: a short wait is found again */
 
-/* Poll *seq for a change for at most *budget ns (0 = not learned yet: SPIN_MAX_NS).  1 if it
- * changed; 0 if not (the caller sleeps, then calls shm_learn with the whole wait). */
-static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget, uint64_t *t0)
+/* Poll *seq for a change for at most the budget (ns; 0 = not learned yet: SPIN_MAX_NS).  1 if
+ * it changed: the budget becomes twice what that took (bounded).  0 if not (the caller sleeps):
+ * the budget halves.  Only a spin that caught the change makes it grow, so where the other side
+ * is slow, or cannot run because the cores are busy (spinning then only steals its time), the
+ * spin soon shrinks to SPIN_MIN_NS; the periodic full-length probe notices when that changes. */
+static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
 {
-    uint64_t limit = *budget ? *budget : SPIN_MAX_NS, now = *t0 = shm_now_ns();
+    static uint32_t waits;
+    uint64_t limit = *budget ? *budget : SPIN_MAX_NS, t0 = shm_now_ns(), dt = 0;
+    if (__atomic_add_fetch(&waits, 1, __ATOMIC_RELAXED) % SPIN_PROBE == 0) limit = SPIN_MAX_NS;
     for (unsigned i = 1;; i++) {
-        if (LOAD(seq) != old) { shm_learn(budget, shm_now_ns() - *t0); return 1; }
+        if (LOAD(seq) != old) {
+            dt = 2 * (shm_now_ns() - t0);
+            *budget = (uint32_t)(dt < SPIN_MIN_NS ? SPIN_MIN_NS : dt > SPIN_MAX_NS ? SPIN_MAX_NS : dt);
+            return 1;
+        }
         shm_relax();
-        if (!(i & 15) && (now = shm_now_ns()) - *t0 >= limit) return 0;
+        if (!(i & 15) && shm_now_ns() - t0 >= limit) break;
     }
+    dt = (*budget ? *budget : SPIN_MAX_NS) / 2;
+    *budget = (uint32_t)(dt < SPIN_MIN_NS ? SPIN_MIN_NS : dt);
+    return 0;
 }
 
 /* Publish: *seq += 1, wake the other side if it sleeps on it. */
