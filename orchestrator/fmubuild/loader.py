@@ -8,7 +8,9 @@ here with the system C compiler; pythonfmu's own library ships beside it as
 * uses the host's Python when the host process has one (fmpy, libcosimpy, ecospy, our master),
   otherwise the CPython bundled under ``resources/python/`` (standalone FMUs,
   :mod:`orchestrator.fmubuild.standalone`), and reports a failure through the FMI logger and a
-  null instance, never by exiting the host;
+  null instance, never by exiting the host; Python is started once per process even when
+  several FMUs (each with its own copy of the loader) are first instantiated at once on several
+  threads (``loader_c/pyinit_once.c``: a process-wide lock in the abstract socket namespace);
 * checks what pythonfmu 0.7.0 never checks before it sees it (instance name, fmuType, GUID,
   resource URI in any RFC 8089 form, the resources folder) and answers NULL with the reason;
 * puts a logger trampoline in front of pythonfmu's calls to the host logger: every message as
@@ -41,8 +43,8 @@ from orchestrator.core.errors import BadInput
 
 SOURCE_DIR = Path(__file__).resolve().parent / "loader_c"
 SOURCES = tuple(SOURCE_DIR / f for f in ("loader.c", "loader_inst.c", "loader_log.c", "loader_state.c",
-                                         "loader_status.c", "loader_python.c", "uri.c", "loader.h",
-                                         "uri.h", "fmi2_min.h"))
+                                         "loader_status.c", "loader_python.c", "pyinit_once.c", "uri.c",
+                                         "loader.h", "pyinit_once.h", "uri.h", "fmi2_min.h"))
 PYTHONFMU_LIB = "pythonfmu-export.so"
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-fPIC", "-fvisibility=hidden", "-shared",
           "-Wl,-z,nodelete")

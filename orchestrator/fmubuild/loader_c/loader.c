@@ -12,6 +12,9 @@
  *       load that libpython RTLD_GLOBAL, initialise it isolated with PyConfig,
  *       release the GIL, then load pythonfmu's library;
  *   (c) otherwise log why and return NULL.  Never exit or abort the host.
+ * That decision and the start of Python run under a process-wide lock shared by every loaded
+ * copy of this loader (pyinit_once.c: each FMU has its own copy, whose mutex g_lock guards that
+ * copy only), so FMUs first instantiated at once on several threads start Python exactly once.
  *
  * Exit-time fix: pythonfmu 0.7.0 keeps its interpreter state in a static
  * shared_ptr and resets it again from its ELF destructor, which runs after the
@@ -44,6 +47,7 @@
 #include <string.h>
 #include "fmi2_min.h"
 #include "loader.h"
+#include "pyinit_once.h"
 
 #define EXPORT __attribute__((visibility("default")))
 #define PFMU_LIB "pythonfmu-export.so"
@@ -53,6 +57,7 @@
 static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
 static int g_state;              /* 0 = not tried, 1 = ready, -1 = failed (sticky) */
 static char g_error[1024];       /* reason for g_state == -1 */
+static char g_warning[768];      /* a set-up warning not logged yet (loader_warning) */
 static void *g_fn[F_COUNT];      /* pythonfmu's entry points (NULL = missing) */
 static void (*g_finalize)(void); /* pythonfmu's finalizePythonInterpreter */
 static int g_live;               /* live instances (guarded by g_lock) */
@@ -111,21 +116,49 @@ static int load_pythonfmu(const char *resources)
     return 0;
 }
 
+/* Use or start the process's Python (modes a and b) under the process-wide lock of
+ * pyinit_once.c, which every loaded copy of this loader shares (g_lock guards this copy only);
+ * 0 or -1.  A timeout of that lock is not sticky: the next fmi2Instantiate waits again. */
+static int start_python(const char *resources)
+{
+    char why[512];
+    int (*is_init)(void);
+    int rc, fd = shipfmu_pyinit_lock(shipfmu_pyinit_timeout(), why, sizeof why);
+    if (fd == PYINIT_TIMEOUT) {
+        fail("%s", why);
+        g_state = 0;                /* the reason is kept, the state is not */
+        return -1;
+    }
+    if (fd == PYINIT_UNAVAILABLE)   /* no socket (seccomp?): this copy's g_lock only */
+        snprintf(g_warning, sizeof g_warning, "no process-wide lock for starting Python (%s): "
+                 "instantiate the first FMUs one at a time", why);
+    /* Looked up under the lock: a bundled libpython loaded RTLD_GLOBAL by another copy counts. */
+    *(void **)&is_init = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
+    rc = is_init ? init_host_python(is_init) : use_bundled_python(resources);
+    shipfmu_pyinit_unlock(fd);      /* after the GIL was released (PyEval_SaveThread) */
+    return rc;
+}
+
 /* One-time set-up, thread-safe; 0 or -1 (reason: loader_error()). */
 int loader_setup(const char *resources)
 {
-    int (*is_init)(void);
     int rc = 0;
     pthread_mutex_lock(&g_lock);
-    if (g_state == 0) {
-        *(void **)&is_init = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
-        if ((is_init ? init_host_python(is_init) : use_bundled_python(resources)) == 0
-            && load_pythonfmu(resources) == 0 && bind_state_api() == 0)
-            g_state = 1;
-    }
+    if (g_state == 0 && start_python(resources) == 0 && load_pythonfmu(resources) == 0
+        && bind_state_api() == 0)
+        g_state = 1;
     rc = g_state > 0 ? 0 : -1;
     pthread_mutex_unlock(&g_lock);
     return rc;
+}
+
+/* Take the set-up's warning (once: the caller logs it) into out; "" if there is none. */
+void loader_warning(char *out, size_t cap)
+{
+    pthread_mutex_lock(&g_lock);
+    snprintf(out, cap, "%s", g_warning);
+    g_warning[0] = '\0';
+    pthread_mutex_unlock(&g_lock);
 }
 
 /* ------------------------------------------------------------ forwarding */

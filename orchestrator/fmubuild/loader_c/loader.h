@@ -4,6 +4,7 @@
  *   loader_log.c    the logger trampoline in front of pythonfmu, fmi2SetDebugLogging
  *   loader_state.c  FMU states: registry, reuse, size checks, refused states
  *   loader_python.c paths and Python start-up
+ *   pyinit_once.c   the process-wide lock around starting Python (all copies of the loader)
  *   uri.c           RFC 8089 file URIs
  * Everything here has hidden visibility (-fvisibility=hidden): only the fmi2 functions are
  * exported. */
@@ -55,6 +56,7 @@ typedef struct {                 /* what the host gets as fmi2Component */
 int fail(const char *fmt, ...);                    /* remember a set-up error */
 int loader_setup(const char *resources);           /* once per process; 0 or -1 (reason: */
 const char *loader_error(void);                    /*   this) */
+void loader_warning(char *out, size_t cap);        /* a set-up warning, once; "" if none */
 void *target(Inst *in, int i);                     /* pythonfmu's entry i, or NULL (logged) */
 Inst *inst_of(fmi2Component c);
 Inst *usable(fmi2Component c, const char *fn);     /* NULL (logged) if the call may not go on */

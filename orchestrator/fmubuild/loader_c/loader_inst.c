@@ -104,6 +104,8 @@ static int check_args(fmi2String name, fmi2Type type, fmi2String guid, fmi2Strin
                         "\"%%20\", which pythonfmu 0.7.0 cannot represent", res), -1;
     if (loader_setup(res) != 0)
         return host_log(cb, name, fmi2Error, "loader: %s", loader_error()), -1;
+    loader_warning(why, sizeof why);
+    if (why[0]) host_log(cb, name, fmi2Warning, "loader: %s", why);
     if (check_fmu(res, guid, why, sizeof why) != 0)
         return host_log(cb, name, fmi2Error, "fmi2Instantiate: %s", why), -1;
     return 0;

@@ -201,7 +201,7 @@ static int bundle_home(const char *resources, char *home, size_t cap)
     return 0;                        /* neither: the caller reports the FMU's own folder */
 }
 
-/* Mode (b): load <bundle>/lib/libpythonX.Y.so.1.0 and start it (bundle: see bundle_home). */
+/* Mode (b), under the lock of pyinit_once.c: load and start <bundle>/lib/libpythonX.Y.so.1.0. */
 int use_bundled_python(const char *resources)
 {
     char home[4096], lib[4096], probe[4096];
@@ -224,10 +224,10 @@ int use_bundled_python(const char *resources)
     return 0;
 }
 
-/* Mode (a) with a libpython that nobody initialised yet (a C/C++ host
- * linking it): initialise it here, signals untouched, so that pythonfmu never
- * owns it - pythonfmu would Py_Finalize it at exit, which scipy does not
- * survive (valgrind: invalid read in scipy._uarray during finalisation). */
+/* Mode (a), under the lock of pyinit_once.c (no other loader starts Python meanwhile):
+ * a libpython that nobody initialised yet (a C/C++ host linking it) is initialised here, signals
+ * untouched, so that pythonfmu never owns it - pythonfmu would Py_Finalize it at exit, which
+ * scipy does not survive (valgrind: invalid read in scipy._uarray during finalisation). */
 int init_host_python(int (*is_init)(void))
 {
     void (*init_ex)(int);
