@@ -159,6 +159,17 @@ def test_a_lock_held_too_long_gives_null_with_the_reason(racehost, folders):
     assert r.stderr.count("another thread of this process has been starting Python for 0.5 s") == 2, r.stderr
 
 
+def test_without_unix_sockets_the_loader_warns_and_still_works(racehost, folders, reference):
+    """A seccomp filter (NO_UNIX_SOCKETS=1) forbids AF_UNIX sockets: the lock cannot be taken,
+    fmi2Instantiate says so once as a warning and goes on with the loader copy's own mutex
+    (one thread: without the lock, concurrent first instantiations are the host's risk)."""
+    r = run_host(racehost, folders, 1, ("controller",), env={"NO_UNIX_SOCKETS": "1"})
+    assert _problems(r, 1, ("controller",), reference) == [], r.stdout + r.stderr[-2000:]
+    warnings = re.findall(r"status=1 \S+\] loader: no process-wide lock for starting Python \(socket\(AF_UNIX\) "
+                          r"failed: Operation not permitted\)", r.stderr)
+    assert len(warnings) == 1, r.stderr
+
+
 FMPY_HOST = r'''
 import sys, threading
 from fmpy import read_model_description

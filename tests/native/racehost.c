@@ -19,17 +19,24 @@
  * Log messages go to stderr.  Exit status: 0 if every thread is ok, 1 otherwise, 2 usage.
  * With HOLD_PYINIT_NAME=<seconds>, the host first binds the loader's process-wide start-up name
  * (loader_c/pyinit_once.c) itself and releases it after that many seconds, printing
- * "released the start-up name at T": the threads must wait for it.
+ * "released the start-up name at T": the threads must wait for it.  With NO_UNIX_SOCKETS=1 a
+ * seccomp filter makes socket(AF_UNIX, ...) fail with EPERM, as some sandboxes do.
  */
 #define _GNU_SOURCE           /* realpath, dl_iterate_phdr */
 #include <dlfcn.h>
+#include <errno.h>
 #include <link.h>
+#include <linux/filter.h>
+#include <linux/seccomp.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 #include "fmi2_min.h"
@@ -224,6 +231,24 @@ static int hold_name(pthread_t *t, int *fd)
     return pthread_create(t, NULL, holder, fd);
 }
 
+/* NO_UNIX_SOCKETS=1: from now on socket(AF_UNIX, ...) fails with EPERM (x86-64 only). */
+static int forbid_unix_sockets(void)
+{
+    struct sock_filter f[] = {
+        BPF_STMT(BPF_LD | BPF_W | BPF_ABS, offsetof(struct seccomp_data, nr)),
+        BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, SYS_socket, 0, 3),
+        BPF_STMT(BPF_LD | BPF_W | BPF_ABS, offsetof(struct seccomp_data, args[0])),
+        BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, AF_UNIX, 0, 1),
+        BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ERRNO | EPERM),
+        BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
+    };
+    struct sock_fprog prog = { sizeof f / sizeof *f, f };
+    if (!getenv("NO_UNIX_SOCKETS")) return 0;
+    if (prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) || prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &prog))
+        return fprintf(stderr, "racehost: seccomp: %s\n", strerror(errno)), -1;
+    return 0;
+}
+
 static int report(const Job *job, int nt)
 {
     int ok = 0, libs = 0;
@@ -252,7 +277,7 @@ int main(int argc, char **argv)
         return fprintf(stderr, "usage: racehost THREADS STEPS FMU[:SETS] [FMU[:SETS]...]\n"), 2;
     for (int i = 0; i < nf; i++)
         if (load(argv[3 + i], &fmu[i]) != 0) return 1;
-    if (hold_name(&ht, &hfd) != 0) return 1;
+    if (hold_name(&ht, &hfd) != 0 || forbid_unix_sockets() != 0) return 1;
     pthread_barrier_init(&g_bar, NULL, (unsigned)nt);
     for (int k = 0; k < nt; k++) {
         job[k] = (Job){ .f = &fmu[k % nf], .k = k, .j = k % nf, .steps = steps };
