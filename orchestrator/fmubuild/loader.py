@@ -41,8 +41,8 @@ from orchestrator.core.errors import BadInput
 
 SOURCE_DIR = Path(__file__).resolve().parent / "loader_c"
 SOURCES = tuple(SOURCE_DIR / f for f in ("loader.c", "loader_inst.c", "loader_log.c", "loader_state.c",
-                                         "loader_status.c", "loader_python.c", "uri.c", "loader.h",
-                                         "uri.h", "fmi2_min.h"))
+                                         "loader_status.c", "loader_python.c", "uri.c", "logtext.c", "loader.h",
+                                         "uri.h", "logtext.h", "fmi2_min.h"))
 PYTHONFMU_LIB = "pythonfmu-export.so"
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-fPIC", "-fvisibility=hidden", "-shared",
           "-Wl,-z,nodelete")

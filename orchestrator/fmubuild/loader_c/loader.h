@@ -2,6 +2,7 @@
  *   loader.c        set-up, forwarding of the plain FMI calls, status inquiries
  *   loader_inst.c   fmi2Instantiate (argument checks) and fmi2FreeInstance
  *   loader_log.c    the logger trampoline in front of pythonfmu, fmi2SetDebugLogging
+ *   logtext.c       '%' doubling and the loggingOn/category filter (shared with container_c/)
  *   loader_state.c  FMU states: registry, reuse, size checks, refused states
  *   loader_python.c paths and Python start-up
  *   uri.c           RFC 8089 file URIs
@@ -11,6 +12,7 @@
 #define SHIPFMU_LOADER_H
 #include <stddef.h>
 #include "fmi2_min.h"
+#include "logtext.h"
 
 #define PY_BUNDLE "python"   /* resources/python/: the bundled CPython of standalone FMUs */
 #define INST_MAGIC 0x464d494cu   /* "FMIL": marks a live loader instance */
@@ -42,9 +44,7 @@ typedef struct {                 /* what the host gets as fmi2Component */
     char name[256];
     char guid[128];
     int lost;                    /* pythonfmu answered fmi2Fatal: its Python instance is gone */
-    int log_on;                  /* the host's loggingOn (debug messages only) */
-    size_t n_cat;                /* the host's categories (0: all) */
-    char **cat;
+    LogFilter log;               /* the host's loggingOn and categories (debug messages only) */
     fmi2Status worst;            /* worst status the FMU logged during the current call */
     double last_ok;              /* fmi2LastSuccessfulTime */
     int terminated;              /* fmi2Terminated: the model refused a step (fmi2Discard) */
@@ -65,7 +65,7 @@ void count_live(int delta);
 void host_log(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st,
               const char *fmt, ...);               /* always delivered; text passed as data */
 void inst_log(Inst *in, fmi2Status st, const char *fmt, ...);
-void log_init(Inst *in, fmi2Boolean logging_on);  /* in->mine, in->log_on */
+void log_init(Inst *in, fmi2Boolean logging_on);  /* in->mine, in->log */
 void log_free(Inst *in);
 
 /* loader_state.c */

@@ -15,7 +15,6 @@
  * The worst Discard or Error logged during a call is remembered (Inst.worst): settle() in
  * loader.c makes the call return at least that.
  */
-#define _POSIX_C_SOURCE 200809L   /* strdup */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,7 +35,6 @@ static const char *default_category(fmi2Status st)
 static void deliver(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st,
                     const char *cat, const char *text)
 {
-    size_t n = 0, i;
     char *esc;
     if (!cb || !cb->logger) return;
     if (!text) text = "";
@@ -46,11 +44,7 @@ static void deliver(const fmi2CallbackFunctions *cb, const char *name, fmi2Statu
                    "(a log message was lost: out of memory)");
         return;
     }
-    for (i = 0; text[i]; i++) {
-        if (text[i] == '%') esc[n++] = '%';
-        esc[n++] = text[i];
-    }
-    esc[n] = '\0';
+    shipfmu_escape(text, '%', esc, 2 * strlen(text) + 1);
     cb->logger(cb->componentEnvironment, name ? name : "", st,
                (cat && *cat) ? cat : default_category(st), esc);
     free(esc);
@@ -68,23 +62,11 @@ void host_log(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st,
     deliver(cb, name, st, NULL, msg);
 }
 
-/* Debug messages (below fmi2Warning) pass only with loggingOn and a matching category. */
-static int wanted(const Inst *in, fmi2Status st, const char *cat)
-{
-    size_t i;
-    if (st >= fmi2Warning) return 1;
-    if (!in->log_on) return 0;
-    if (in->n_cat == 0) return 1;
-    for (i = 0; i < in->n_cat; i++)
-        if (!strcmp(in->cat[i], "logAll") || (cat && !strcmp(in->cat[i], cat))) return 1;
-    return 0;
-}
-
 static void inst_deliver(Inst *in, fmi2Status st, const char *cat, const char *text)
 {
     fmi2Status counted = st > fmi2Error ? fmi2Error : st;
     if (counted >= fmi2Discard && counted > in->worst) in->worst = counted;
-    if (wanted(in, st, cat)) deliver(&in->host, in->name, st, cat, text);
+    if (logfilter_wants(&in->log, st, cat)) deliver(&in->host, in->name, st, cat, text);
 }
 
 /* A loader message about an instance. */
@@ -112,35 +94,20 @@ void log_init(Inst *in, fmi2Boolean logging_on)
     in->mine = in->host;
     in->mine.logger = trampoline;
     in->mine.componentEnvironment = in;
-    in->log_on = logging_on == fmi2True;
+    in->log.on = logging_on == fmi2True;
 }
 
-void log_free(Inst *in)
-{
-    size_t i;
-    for (i = 0; i < in->n_cat; i++) free(in->cat[i]);
-    free(in->cat);
-    in->cat = NULL;
-    in->n_cat = 0;
-}
+void log_free(Inst *in) { logfilter_free(&in->log); }
 
 /* Kept here, not forwarded: pythonfmu keeps logging everything to trampoline(). */
 EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n,
                                       const fmi2String cat[])
 {
     Inst *in = usable(c, "SetDebugLogging");
-    size_t i;
     if (!in) return fmi2Error;
     if (n > 0 && !cat) {
         inst_log(in, fmi2Error, "fmi2SetDebugLogging: %zu categories but a NULL array", n);
         return fmi2Error;
     }
-    log_free(in);
-    in->log_on = on == fmi2True;
-    if (n > 0 && !(in->cat = calloc(n, sizeof *in->cat))) return fmi2Error;
-    for (i = 0; i < n; i++) {
-        if (!cat[i] || !(in->cat[in->n_cat] = strdup(cat[i]))) continue;
-        in->n_cat++;
-    }
-    return fmi2OK;
+    return logfilter_set(&in->log, on, n, cat) == 0 ? fmi2OK : fmi2Error;
 }
