@@ -11,7 +11,10 @@ it computes what our master computes, to the last bit (measured, docs/fmi-tools.
 * its initialization propagates the links in the same plan order (the toolbox would sort the link
   graph without regard to feedthrough: :meth:`_Container.initialization_order`);
 * the edits of :mod:`orchestrator.formats.fmu_container` are applied to the generated files
-  before the toolbox zips them (:meth:`_Container.make_fmu_package`).
+  before the toolbox zips them (:meth:`_Container.make_fmu_package`), and the container's Linux
+  binary becomes the shim of :mod:`orchestrator.fmubuild.container_shim` in front of the
+  toolbox's runtime (a step off the inner grid is refused instead of answered with outputs of
+  another time; log messages with ``#`` escaped and the start-up banners informational).
 
 The interface is :func:`orchestrator.engines.container_spec.container_spec`. ``standalone=True``
 embeds the standalone builds of the project's FMUs (:mod:`orchestrator.fmubuild.standalone`)
@@ -32,6 +35,7 @@ from typing import Dict, Optional, Sequence
 from orchestrator.core.errors import BadInput
 from orchestrator.core.system import System
 from orchestrator.engines.container_spec import container_spec
+from orchestrator.fmubuild import container_shim
 from orchestrator.formats import fmu_container as files
 from orchestrator.formats.fmu_container import ContainerSpec
 
@@ -147,6 +151,7 @@ def _container_class(module):
             txt = base_directory / "resources" / "container.txt"
             txt.write_text(files.no_input_reset(txt.read_text(encoding="utf-8")), encoding="utf-8")
             share_bundle(base_directory / "resources")
+            container_shim.install(base_directory, self.identifier)
             super().make_fmu_package(base_directory, fmu_filename)
 
     return _Container

@@ -10,7 +10,10 @@ lists why each edit is needed):
 * :func:`finish_model_description`: drop the toolbox's per-link ``local`` variables (their names
   ``<fmu>.<port>`` clash with our ``<instance>.<variable>`` outputs), declare the inner variables'
   units (``unit`` attributes and ``UnitDefinitions`` copied from the inner FMUs), make the outputs
-  ``initial="calculated"`` and rebuild ``ModelStructure`` with the inner dependencies.
+  ``initial="calculated"`` and rebuild ``ModelStructure`` with the inner dependencies; declare
+  ``canHandleVariableCommunicationStepSize="false"`` (the container steps on a fixed grid: its
+  binary refuses a step that is not a multiple of the inner step) and the log categories its
+  binary uses (``Info``, ``Warning``, ``Error``: the category of each message's status).
 * :func:`no_input_reset`: clear the flag that makes the runtime write the input start values a
   second time in ``fmi2EnterInitializationMode`` (over what the host set before it).
 """
@@ -56,6 +59,8 @@ def finish_model_description(xml: bytes, spec: ContainerSpec, unit_defs: Dict[st
     """The toolbox's container modelDescription with the edits listed in the module docstring;
     ``unit_defs``: unit name -> ``<Unit>`` element of an inner FMU."""
     root = fromstring(xml)
+    root.find("CoSimulation").set("canHandleVariableCommunicationStepSize", "false")
+    _log_categories(root)
     variables = root.find("ModelVariables")
     for sv in [sv for sv in variables if sv.get("causality") == "local"]:
         variables.remove(sv)
@@ -78,6 +83,19 @@ def finish_model_description(xml: bytes, spec: ContainerSpec, unit_defs: Dict[st
     _model_structure(root, variables, ports)
     ET.indent(root)
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
+
+
+LOG_CATEGORIES = (("Info", "informational messages (status fmi2OK; with debug logging on)"),
+                  ("Warning", "warnings (status fmi2Warning)"),
+                  ("Error", "errors (status fmi2Discard, fmi2Error or fmi2Fatal)"))
+
+
+def _log_categories(root: ET.Element) -> None:
+    cats = root.find("LogCategories")             # the toolbox 2.0 always writes it
+    for child in list(cats):
+        cats.remove(child)
+    for name, text in LOG_CATEGORIES:
+        ET.SubElement(cats, "Category", {"name": name, "description": text})
 
 
 def _unit_definitions(root: ET.Element, units: List[ET.Element]) -> None:
