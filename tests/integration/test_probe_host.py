@@ -193,6 +193,19 @@ def test_uri_normalization_table(tmp_path):
     assert r.returncode == 0 and r.stdout.strip() == "ok 21", r.stdout
 
 
+def test_log_text_table(tmp_path):
+    """tests/native/logtext_test.c: '%'/'#' doubling and the loggingOn/category filter of
+    loader_c/logtext.c (shared by the loader and the container shim)."""
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        pytest.skip("no C compiler")
+    exe = tmp_path / "logtext_test"
+    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
+                    str(NATIVE / "logtext_test.c"), str(LOADER_C / "logtext.c")], check=True, capture_output=True)
+    r = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "ok 19", r.stdout
+
+
 def test_plain_and_standalone_builds_have_distinct_guids():
     from fmpy import read_model_description
     assert read_model_description(str(_fmu("plain", "controller"))).guid != \
