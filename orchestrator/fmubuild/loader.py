@@ -44,7 +44,8 @@ from orchestrator.core.errors import BadInput
 SOURCE_DIR = Path(__file__).resolve().parent / "loader_c"
 SOURCES = tuple(SOURCE_DIR / f for f in ("loader.c", "loader_inst.c", "loader_log.c", "loader_state.c",
                                          "loader_status.c", "loader_python.c", "pyinit_once.c", "uri.c",
-                                         "loader.h", "pyinit_once.h", "uri.h", "fmi2_min.h"))
+                                         "logtext.c", "loader.h", "pyinit_once.h", "uri.h", "logtext.h",
+                                         "fmi2_min.h"))
 PYTHONFMU_LIB = "pythonfmu-export.so"
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-fPIC", "-fvisibility=hidden", "-shared",
           "-Wl,-z,nodelete")
