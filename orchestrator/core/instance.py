@@ -99,7 +99,8 @@ def _callbacks(sink: Deque[Tuple[str, str, str]], warnings: Optional[WarningLog]
     arguments: ``%%`` becomes ``%`` (our in-process FMUs pass their text with every ``%`` doubled, so
     that a printf-style host prints it exactly); printf-style FMUs show the format without values,
     except the format ``"%s"`` (text passed as data, as the standalone FMUs' process client does):
-    its one argument is the text. The callback is declared with that argument as a sixth
+    its one argument is the text. In both, ``##`` becomes ``#`` (FMI 2.0 reserves ``#`` for variable
+    references; our FMUs double every literal one). The callback is declared with that argument as a sixth
     ``char *`` parameter: on the platforms the FMUs are built for (x86-64 System V, also Win64 and
     AArch64 Linux) a first variadic pointer argument travels where a sixth fixed one would.
     """
@@ -111,6 +112,7 @@ def _callbacks(sink: Deque[Tuple[str, str, str]], warnings: Optional[WarningLog]
             text = ctypes.string_at(arg).decode("utf-8", errors="replace")
         else:
             text = message.decode("utf-8", errors="replace").replace("%%", "%") if message else ""
+        text = text.replace("##", "#")   # FMI 2.0: "##" is a literal '#' ('#' alone marks #r12#)
         name = STATUS[status] if 0 <= status < len(STATUS) else str(status)
         sink.append((name, category.decode("utf-8", errors="replace") if category else "", text))
         if warnings is not None and 1 <= status <= 4:

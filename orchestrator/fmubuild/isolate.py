@@ -38,7 +38,8 @@ SERVER_C = ("server.c", "server_ops.c", "server_state.c", "ipc.c")
 HEADERS = ("client.h", "ipc.h", "shm.h", "server.h")
 #: every file the two binaries are made of (the rebuild key of standalone FMUs hashes them)
 SOURCES = tuple(SOURCE_DIR / f for f in sorted(set(CLIENT_C + SERVER_C + HEADERS))) + (
-    LOADER_DIR / "fmi2_min.h", LOADER_DIR / "uri.h", LOADER_DIR / "uri.c")
+    LOADER_DIR / "fmi2_min.h", LOADER_DIR / "uri.h", LOADER_DIR / "uri.c", LOADER_DIR / "logtext.h",
+    LOADER_DIR / "logtext.c")
 SERVER_NAME = "shipfmu_server"
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra")
 CLIENT_FLAGS = ("-fPIC", "-fvisibility=hidden", "-shared", "-Wl,-z,nodelete")
@@ -74,7 +75,8 @@ def binaries(out_dir: Path) -> Tuple[Path, Path]:
     client, server = folder / "client.so", folder / SERVER_NAME
     folder.mkdir(parents=True, exist_ok=True)
     if not client.is_file():
-        _compile(cc, client, CLIENT_FLAGS, CLIENT_C, "process client", (str(LOADER_DIR / "uri.c"),))
+        _compile(cc, client, CLIENT_FLAGS, CLIENT_C, "process client",
+                 (str(LOADER_DIR / "uri.c"), str(LOADER_DIR / "logtext.c")))
     if not server.is_file():
         _compile(cc, server, (), SERVER_C, "model process (server)")
     return client, server

@@ -31,17 +31,21 @@
 #include <time.h>
 #include <unistd.h>
 #include "client.h"
+#include "logtext.h"
 
+/* Every '#' of the text doubled: FMI 2.0 reserves '#' for variable references (#r12#, "##" is
+ * a literal '#').  Messages the model process forwards (K_LOG) come escaped by its loader. */
 void ilog(const Inst *in, fmi2Status st, const char *fmt, ...)
 {
-    char msg[2048];
+    char msg[2048], esc[2 * sizeof msg];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    shipfmu_escape(msg, '#', esc, sizeof esc);
     if (in->cb.logger)
         in->cb.logger(in->cb.componentEnvironment, in->name, st,
-                      st >= fmi2Error ? "logStatusError" : "logAll", "%s", msg);
+                      st >= fmi2Error ? "logStatusError" : "logAll", "%s", esc);
 }
 
 /* ------------------------------------------------------------ server output */

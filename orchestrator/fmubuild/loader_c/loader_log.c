@@ -8,6 +8,8 @@
  * its componentEnvironment the Inst.  trampoline() doubles every '%' of the text and hands the
  * result to the host's logger as a format without conversions: a printf-style host prints the
  * text exactly, a host that shows the format as is (ctypes callbacks) sees "%%" for each '%'.
+ * Every '#' is doubled first: FMI 2.0 reserves '#' in messages for variable references (#r12#),
+ * "##" being a literal '#', and hosts that expand references warn about a bare one.
  *
  * Filtering is done here, not in pythonfmu (which is always told loggingOn = true): errors and
  * warnings always reach the host, whatever loggingOn says (a bare fmi2Error is useless);
@@ -31,22 +33,31 @@ static const char *default_category(fmi2Status st)
     return (st >= fmi2OK && st <= fmi2Pending) ? cat[st] : "logAll";
 }
 
-/* Pass text to cb's logger with every '%' doubled (text becomes a format with no conversion). */
+/* Pass text to cb's logger with every '#' doubled (FMI 2.0 reserves '#' for variable
+ * references such as #r12#; "##" is a literal '#') and then every '%' (the text becomes a format
+ * with no conversion). */
 static void deliver(const fmi2CallbackFunctions *cb, const char *name, fmi2Status st,
                     const char *cat, const char *text)
 {
-    char *esc;
+    char *hash, *esc;
+    size_t n;
     if (!cb || !cb->logger) return;
     if (!text) text = "";
-    esc = malloc(2 * strlen(text) + 1);
-    if (!esc) {
+    n = 2 * strlen(text) + 1;
+    hash = malloc(n);
+    esc = malloc(2 * n);
+    if (!hash || !esc) {
+        free(hash);
+        free(esc);
         cb->logger(cb->componentEnvironment, name ? name : "", st, default_category(st),
                    "(a log message was lost: out of memory)");
         return;
     }
-    shipfmu_escape(text, '%', esc, 2 * strlen(text) + 1);
+    shipfmu_escape(text, '#', hash, n);
+    shipfmu_escape(hash, '%', esc, 2 * n);
     cb->logger(cb->componentEnvironment, name ? name : "", st,
                (cat && *cat) ? cat : default_category(st), esc);
+    free(hash);
     free(esc);
 }
 
