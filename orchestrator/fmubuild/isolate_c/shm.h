@@ -15,15 +15,20 @@
  * Spin before sleeping: waking a sleeping process on an idle core costs tens of microseconds
  * (the core leaves its idle state), far more than a GetReal's whole round trip.  So each side
  * first polls the number for a short while (shm_spin), then sleeps on the futex as before.  The
- * spin is bounded (SPIN_MAX_NS) and adaptive (shm_spin): its budget is twice the last wait it
- * caught for the same kind of call (the client keys it by the request, the server by the request
- * it answered last), and halves at each wait it did not catch, so a wait that is always long (a
+ * poll yields the core every 16 checks: a woken process is often queued on its waker's core
+ * (the scheduler's wake-affine placement), and a spin that kept that core would delay the very
+ * answer it waits for by its whole length (measured: a 50 us spin without yields made the round
+ * trip 105 us, the spin never catching).  The
+ * spin is bounded (SPIN_MAX_NS) and adaptive (shm_spin): its budget covers the waits it caught
+ * for the same kind of call (4 times the longest recent one; the client keys it by the request,
+ * the server by the request it answered last), and halves at each wait it did not catch, so a wait that is always long (a
  * DoStep of milliseconds, the master busy with other FMUs) or a machine whose cores are all busy
  * soon spins only SPIN_MIN_NS, and a short wait on free cores is caught without a sleep.
  */
 #ifndef SHIPFMU_SHM_H
 #define SHIPFMU_SHM_H
 #include <errno.h>
+#include <sched.h>
 #include <linux/futex.h>
 #include <stdint.h>
 #include <sys/syscall.h>
@@ -63,7 +68,7 @@ static inline int shm_wait(uint32_t *seq, uint32_t old, uint32_t *flag, int time
     return 1;
 }
 
-#define SPIN_MIN_NS 500u
+#define SPIN_MIN_NS 5000u
 #define SPIN_MAX_NS 50000u
 
 static inline uint64_t shm_now_ns(void)
@@ -82,27 +87,34 @@ static inline void shm_relax(void)
 
 #define SPIN_PROBE 64u          /* every 64th wait spins SPIN_MAX_NS: a short wait is found again */
 
+static inline uint32_t spin_clamp(uint64_t ns)
+{
+    return (uint32_t)(ns < SPIN_MIN_NS ? SPIN_MIN_NS : ns > SPIN_MAX_NS ? SPIN_MAX_NS : ns);
+}
+
 /* Poll *seq for a change for at most the budget (ns; 0 = not learned yet: SPIN_MAX_NS).  1 if
- * it changed: the budget becomes twice what that took (bounded).  0 if not (the caller sleeps):
- * the budget halves.  Only a spin that caught the change makes it grow, so where the other side
- * is slow, or cannot run because the cores are busy (spinning then only steals its time), the
- * spin soon shrinks to SPIN_MIN_NS; the periodic full-length probe notices when that changes. */
+ * it changed: the budget grows to 4 times what that took if it was smaller (a caught wait never
+ * shrinks it).  0 if not (the caller sleeps): the budget halves.  So where the other side is
+ * slow, or cannot run because the cores are busy (spinning then only steals its time), the spin
+ * soon shrinks to SPIN_MIN_NS; the periodic full-length probe notices when that changes. */
 static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
 {
     static uint32_t waits;
-    uint64_t limit = *budget ? *budget : SPIN_MAX_NS, t0 = shm_now_ns(), dt = 0;
+    uint32_t b = *budget ? *budget : SPIN_MAX_NS;
+    uint64_t limit = b, t0 = shm_now_ns();
     if (__atomic_add_fetch(&waits, 1, __ATOMIC_RELAXED) % SPIN_PROBE == 0) limit = SPIN_MAX_NS;
     for (unsigned i = 1;; i++) {
         if (LOAD(seq) != old) {
-            dt = 2 * (shm_now_ns() - t0);
-            *budget = (uint32_t)(dt < SPIN_MIN_NS ? SPIN_MIN_NS : dt > SPIN_MAX_NS ? SPIN_MAX_NS : dt);
+            uint32_t want = spin_clamp(4 * (shm_now_ns() - t0));
+            *budget = want > b ? want : b;
             return 1;
         }
         shm_relax();
-        if (!(i & 15) && shm_now_ns() - t0 >= limit) break;
+        if (i & 15) continue;
+        sched_yield();                   /* the other side may have been woken onto this core */
+        if (shm_now_ns() - t0 >= limit) break;
     }
-    dt = (*budget ? *budget : SPIN_MAX_NS) / 2;
-    *budget = (uint32_t)(dt < SPIN_MIN_NS ? SPIN_MIN_NS : dt);
+    *budget = spin_clamp(b / 2);
     return 0;
 }
 
