@@ -92,17 +92,27 @@ static inline uint32_t spin_clamp(uint64_t ns)
     return (uint32_t)(ns < SPIN_MIN_NS ? SPIN_MIN_NS : ns > SPIN_MAX_NS ? SPIN_MAX_NS : ns);
 }
 
+#define YIELD_BUSY_NS 20000u    /* a yield that long: another task ran on this core */
+#define BACKOFF_MIN 64u
+#define BACKOFF_MAX 65536u
+
 /* Poll *seq for a change for at most the budget (ns; 0 = not learned yet: SPIN_MAX_NS).  1 if
  * it changed: the budget grows to 4 times what that took if it was smaller (a caught wait never
  * shrinks it).  0 if not (the caller sleeps): the budget halves.  So where the other side is
- * slow, or cannot run because the cores are busy (spinning then only steals its time), the spin
- * soon shrinks to SPIN_MIN_NS; the periodic full-length probe notices when that changes. */
+ * slow, or cannot run because the cores are busy, the spin soon shrinks to SPIN_MIN_NS; the
+ * periodic full-length probe notices when that changes.
+ * The core is yielded every 16 polls (see the top); a yield that took long means other tasks
+ * want this core: the spin ends at once and spinning stops for the next `backoff` waits of this
+ * process (doubling at each such yield, up to BACKOFF_MAX), so that a machine whose cores are all
+ * busy falls back to plain futex sleeps, which the scheduler serves promptly. */
 static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
 {
-    static uint32_t waits;
+    static uint32_t waits, skip_until, backoff = BACKOFF_MIN;
     uint32_t b = *budget ? *budget : SPIN_MAX_NS;
-    uint64_t limit = b, t0 = shm_now_ns();
-    if (__atomic_add_fetch(&waits, 1, __ATOMIC_RELAXED) % SPIN_PROBE == 0) limit = SPIN_MAX_NS;
+    uint32_t n = __atomic_add_fetch(&waits, 1, __ATOMIC_RELAXED);
+    uint64_t limit = n % SPIN_PROBE == 0 ? SPIN_MAX_NS : b, t0, t1;
+    if ((int32_t)(__atomic_load_n(&skip_until, __ATOMIC_RELAXED) - n) > 0) return 0;
+    t0 = shm_now_ns();
     for (unsigned i = 1;; i++) {
         if (LOAD(seq) != old) {
             uint32_t want = spin_clamp(4 * (shm_now_ns() - t0));
@@ -111,8 +121,15 @@ static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
         }
         shm_relax();
         if (i & 15) continue;
+        t1 = shm_now_ns();
         sched_yield();                   /* the other side may have been woken onto this core */
-        if (shm_now_ns() - t0 >= limit) break;
+        if (shm_now_ns() - t1 > YIELD_BUSY_NS) {
+            uint32_t k = __atomic_load_n(&backoff, __ATOMIC_RELAXED);
+            __atomic_store_n(&skip_until, n + k, __ATOMIC_RELAXED);
+            __atomic_store_n(&backoff, k < BACKOFF_MAX ? 2 * k : k, __ATOMIC_RELAXED);
+            break;
+        }
+        if (t1 - t0 >= limit) break;
     }
     *budget = spin_clamp(b / 2);
     return 0;
