@@ -31,12 +31,18 @@ Protocol every FMU follows (docs/interfaces.md):
   is logged and answered with fmi2Error, never raised into pythonfmu (which would lose the instance).
 * The state the model needs to go on can be saved, restored and serialized as plain data
   (:mod:`fmus.common.fmu_state`).
+* pythonfmu 0.7.0's ``register_variable`` gives each variable a getter and a setter that are
+  closures over the instance, which holds the variables: every instance is then a reference cycle,
+  freed at fmi2FreeInstance only when the cyclic garbage collector next runs (an fmpy process kept
+  up to 16 freed hulls, 1.55 MB each). :meth:`ShipSlave.declare` binds them through a weak
+  reference instead, so the last reference pythonfmu drops frees the instance and its model.
 * pythonfmu 0.7.0 inserts the resources folder into ``sys.path`` at every instantiation: the
   duplicates are removed here (one entry per folder stays), so ``sys.path`` does not grow.
 """
 from __future__ import annotations
 
 import traceback
+import weakref
 from typing import Any, Callable, Dict, List, Tuple
 
 from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial
@@ -131,6 +137,7 @@ class ShipSlave(StateMixin, ValueAccess, Fmi2Slave):
         else:
             raise ValueError(f"unknown causality {causality!r} for {name}")
         var = cls(name, start=start, **kw)
+        _bind_weakly(var, self, name)
         self.register_variable(var)
         self._by_type[cls].add(var.value_reference)
         if causality == "parameter":
@@ -289,3 +296,12 @@ class ShipSlave(StateMixin, ValueAccess, Fmi2Slave):
         msg = f"{self.instance_name} ({type(self).__name__}) {where}: {exc}"
         self.log(msg, Fmi2Status.error, PARAMETER_CATEGORY if isinstance(exc, ParameterError) else None)
         self.log(traceback.format_exc(), Fmi2Status.ok, category="logAll")
+
+
+def _bind_weakly(var, owner, name: str) -> None:
+    """Give ``var`` the getter and setter pythonfmu would (attribute ``name`` of ``owner``), through
+    a weak reference: pythonfmu's own closures over ``owner`` make it a reference cycle, which only
+    the cyclic garbage collector frees, long after fmi2FreeInstance."""
+    ref = weakref.ref(owner)
+    var.getter = lambda: getattr(ref(), name)
+    var.setter = lambda value: setattr(ref(), name, value)
