@@ -292,10 +292,10 @@ class ShipSlave(StateMixin, ValueAccess, Fmi2Slave):
         return 0 if self._signal is None else self._signal.count
 
     def _fail(self, exc: Exception, where: str) -> None:
+        self.last_failure = exc
         msg = f"{self.instance_name} ({type(self).__name__}) {where}: {exc}"
         self.log(msg, Fmi2Status.error, PARAMETER_CATEGORY if isinstance(exc, ParameterError) else None)
         self.log(traceback.format_exc(), Fmi2Status.ok, category="logAll")
-        self.last_failure = _without_tracebacks(exc)
 
 
 def _bind_weakly(var, owner, name: str) -> None:
@@ -305,17 +305,3 @@ def _bind_weakly(var, owner, name: str) -> None:
     ref = weakref.ref(owner)
     var.getter = lambda: getattr(ref(), name)
     var.setter = lambda value: setattr(ref(), name, value)
-
-
-def _without_tracebacks(exc: BaseException) -> BaseException:
-    """``exc`` with the tracebacks of it and of its causes and contexts dropped (they are logged):
-    their frames hold the instance, which would then be a reference cycle through ``last_failure``."""
-    seen, stack = set(), [exc]
-    while stack:
-        e = stack.pop()
-        if e is None or id(e) in seen:
-            continue
-        seen.add(id(e))
-        e.__traceback__ = None
-        stack += [e.__cause__, e.__context__]
-    return exc

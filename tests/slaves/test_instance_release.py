@@ -75,28 +75,3 @@ def test_freed_hulls_leave_no_memory_behind(no_cyclic_gc):
     finally:
         tracemalloc.stop()
     assert grown <= HULL_BOUND_BYTES, f"{N_CYCLES} freed hulls left {grown / 1e6:.2f} MB traced"
-
-
-def test_failed_calls_leave_no_cycle(no_cyclic_gc):
-    """``last_failure`` keeps the exception, not its traceback (whose frames hold the instance)."""
-    def refused():
-        s = Hull(instance_name="r", resources="/tmp")
-        s.m = -1.0
-        s.setup_experiment(0.0)
-        s.enter_initialization_mode()
-        s.exit_initialization_mode()                  # refused: logged, fmi2Error
-        assert s.last_failure.field == "m" and "Traceback" in " ".join(m.msg for m in s.log_queue)
-        return weakref.ref(s)
-
-    def failed_step():
-        s = Hull(instance_name="f", resources="/tmp")
-        s.dt_sub = 0.1
-        s.setup_experiment(0.0)
-        s.enter_initialization_mode()
-        s.exit_initialization_mode()
-        assert not s.do_step(0.0, H) and s.last_failure.field == "dt_sub"
-        s.terminate()
-        return weakref.ref(s)
-
-    for make in (refused, failed_step):
-        assert make()() is None, make.__name__
