@@ -8,9 +8,14 @@ invalid read, write or free whose stack passes through an FMU binary (the loader
 library). The controller runs in the default set; all four FMUs under ``-m slow``, with 50 plain
 runs of each scenario that must all exit cleanly. 1000 instantiate / step / free cycles grow the
 resident memory by at most 5 MB and ``sys.path`` not at all (the controller in the default set,
-the hull under ``-m slow``). Measured: the controller +3.2 MB over 1000 cycles (pythonfmu 0.7.0
-keeps about 1.5 kB per instantiation that nothing can release, the rest is fmpy's and the
-allocator's); before the entry module of orchestrator/fmubuild/build.py, ~27 kB per cycle.
+the hull under ``-m slow``). Measured over 1000 cycles: the controller +2.7 MB, the hull +2.6 MB, the
+trivial fixture FMU +3.0 MB (pythonfmu 0.7.0 keeps about 1.5 kB per instantiation that nothing can
+release, the rest is fmpy's and the allocator's); before the entry module of
+orchestrator/fmubuild/build.py, ~27 kB per cycle. Before ShipSlave bound its variables' getters
+and setters weakly (fmus/common/fmi_slave.py), every instance was a reference cycle that only the
+cyclic garbage collector freed: up to 16 freed hulls (1.55 MB each) were alive at once, and the
+hull's resident memory went up and down between 58 and 74 MB (50.4 MB after 1 cycle, 69.0 MB after
+1000; tests/slaves/test_instance_release.py checks the release in-process).
 """
 import json
 import os
@@ -155,7 +160,7 @@ for i in range(n):
 print(json.dumps({"first": first, "last": rss_mb(), "path_before": path0, "path_after": list(sys.path)}))
 '''
 
-#: resident memory growth allowed over CYCLE_COUNT cycles after the first (measured 3.2 MB)
+#: resident memory growth allowed over CYCLE_COUNT cycles after the first (measured 2.6-2.7 MB)
 CYCLE_COUNT, CYCLE_GROWTH_MB = 1000, 5.0
 
 
