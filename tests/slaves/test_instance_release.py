@@ -7,7 +7,8 @@ fmpy process cycling the hull FMU then held up to 16 freed hulls of 1.55 MB each
 alone is 1.25 MB), and its resident memory went up and down by 20 MB
 (tests/integration/test_memory_safety.py, the hull under ``-m slow``). Here the FMU cycle is run
 in-process (instantiate, initialize, 20 steps, an FMU state saved and restored, terminate, drop)
-with the cyclic collector off.
+with the cyclic collector off. Not covered: after a failed call ``last_failure`` keeps the
+exception, whose traceback holds the instance (and an in-process host's frames) in a cycle still.
 """
 import gc
 import tracemalloc
