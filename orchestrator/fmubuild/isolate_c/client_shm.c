@@ -48,11 +48,11 @@ int post_shm(Inst *in, int op)
     if (in->tx.len <= SHM_DATA) {
         memcpy(m->data, in->tx.p, in->tx.len);
         STORE(&m->len, (uint32_t)in->tx.len);
-        shm_post(&m->req, &m->srv_wait);
+        shm_post(&m->req, &m->srv_wait, &m->cli_posted);
         return 0;
     }
     STORE(&m->len, 0);                              /* too big for the area: on the socket, */
-    shm_post(&m->req, &m->srv_wait);                /* after the post: the server reads it then */
+    shm_post(&m->req, &m->srv_wait, &m->cli_posted);                /* after the post: the server reads it then */
     if (send_all(in->ch.fd, in->tx.p, in->tx.len) != 0) { died(in, op); return -1; }
     return 0;
 }
@@ -94,7 +94,7 @@ static void hung(Inst *in, int op, double waited)
 static int wait_posted(Inst *in, int op, int timeout_ms)
 {
     double t0;
-    if (shm_spin(&in->shm->rep, in->rep0, &in->spin_ns[op])) return 0;
+    if (shm_spin(&in->shm->rep, in->rep0, &in->spin_ns[op], &in->shm->srv_posted)) return 0;
     t0 = mono_s();
     while (!shm_wait(&in->shm->rep, in->rep0, &in->shm->cli_wait, WATCH_MS)) {
         double waited = mono_s() - t0;

@@ -108,7 +108,7 @@ static int next_request(Chan *ch, int *kind, int *op, char **payload, uint32_t *
     static int prev;
     if (g_shm) {
         uint32_t n;
-        if (!shm_spin(&g_shm->req, last, &spin_ns[prev]))       /* then sleep; host death: */
+        if (!shm_spin(&g_shm->req, last, &spin_ns[prev], &g_shm->cli_posted))       /* then sleep; host death: */
             shm_wait(&g_shm->req, last, &g_shm->srv_wait, -1);  /* watchdog, pdeathsig */
         last = LOAD(&g_shm->req);
         if ((n = LOAD(&g_shm->len)) != 0) {
@@ -135,11 +135,11 @@ static void reply(Buf *b)
     if (b->len <= SHM_DATA) {
         memcpy(g_shm->data, b->p, b->len);
         STORE(&g_shm->len, (uint32_t)b->len);
-        shm_post(&g_shm->rep, &g_shm->cli_wait);
+        shm_post(&g_shm->rep, &g_shm->cli_wait, &g_shm->srv_posted);
         return;
     }
     STORE(&g_shm->len, 0);                     /* too big: posted first, so that the client */
-    shm_post(&g_shm->rep, &g_shm->cli_wait);   /* reads the socket while it is sent */
+    shm_post(&g_shm->rep, &g_shm->cli_wait, &g_shm->srv_posted);   /* reads the socket while it is sent */
     send_msg(b);
 }
 

@@ -40,7 +40,9 @@ typedef struct {
     uint32_t srv_wait, cli_wait;     /* the server / client is (about to be) asleep */
     uint32_t logs;                   /* K_LOG messages the server has sent on the socket */
     uint32_t len;                    /* bytes of the message in data; 0 = on the socket */
-    uint32_t pad[10];                /* data starts on its own cache line */
+    uint32_t pad0;
+    uint64_t srv_posted, cli_posted; /* when each side last posted, CLOCK_MONOTONIC ns (shm_spin) */
+    uint32_t pad[6];                 /* data starts on its own cache line */
     char data[];
 } Shm;
 
@@ -69,7 +71,7 @@ static inline int shm_wait(uint32_t *seq, uint32_t old, uint32_t *flag, int time
 }
 
 #define SPIN_MIN_NS 5000u
-#define SPIN_MAX_NS 50000u
+#define SPIN_MAX_NS 500000u
 
 static inline uint64_t shm_now_ns(void)
 {
@@ -85,7 +87,7 @@ static inline void shm_relax(void)
 #endif
 }
 
-#define SPIN_PROBE 64u          /* every 64th wait spins SPIN_MAX_NS: a short wait is found again */
+#define SPIN_PROBE 256u         /* every 256th wait spins SPIN_MAX_NS: a short wait is found again */
 
 static inline uint32_t spin_clamp(uint64_t ns)
 {
@@ -101,11 +103,14 @@ static inline uint32_t spin_clamp(uint64_t ns)
  * shrinks it).  0 if not (the caller sleeps): the budget halves.  So where the other side is
  * slow, or cannot run because the cores are busy, the spin soon shrinks to SPIN_MIN_NS; the
  * periodic full-length probe notices when that changes.
- * The core is yielded every 16 polls (see the top); a yield that took long means other tasks
- * want this core: the spin ends at once and spinning stops for the next `backoff` waits of this
- * process (doubling at each such yield, up to BACKOFF_MAX), so that a machine whose cores are all
- * busy falls back to plain futex sleeps, which the scheduler serves promptly. */
-static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
+ * The core is yielded every 16 polls (see the top).  If the answer is found after a yield and
+ * was posted more than YIELD_BUSY_NS before (*their_posted, written by shm_post), the yield gave
+ * this core to another task for a time slice while the answer waited: the cores are busy, and
+ * spinning stops for the next `backoff` waits of this process (doubling each time, up to
+ * BACKOFF_MAX), so that such a machine falls back to plain futex sleeps, which the scheduler
+ * serves promptly (a waking sleeper preempts a busy task; a yield does not come back before the
+ * busy task's slice ends).  A yield that took long while no answer came cost nothing. */
+static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget, uint64_t *their_posted)
 {
     static uint32_t waits, skip_until, backoff = BACKOFF_MIN;
     uint32_t b = *budget ? *budget : SPIN_MAX_NS;
@@ -123,11 +128,11 @@ static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
         if (i & 15) continue;
         t1 = shm_now_ns();
         sched_yield();                   /* the other side may have been woken onto this core */
-        if (shm_now_ns() - t1 > YIELD_BUSY_NS) {
+        if (LOAD(seq) != old && shm_now_ns() - LOAD(their_posted) > YIELD_BUSY_NS) {
             uint32_t k = __atomic_load_n(&backoff, __ATOMIC_RELAXED);
             __atomic_store_n(&skip_until, n + k, __ATOMIC_RELAXED);
             __atomic_store_n(&backoff, k < BACKOFF_MAX ? 2 * k : k, __ATOMIC_RELAXED);
-            break;
+            return 1;                    /* caught, but late: the yield kept this side away */
         }
         if (t1 - t0 >= limit) break;
     }
@@ -135,9 +140,10 @@ static inline int shm_spin(uint32_t *seq, uint32_t old, uint32_t *budget)
     return 0;
 }
 
-/* Publish: *seq += 1, wake the other side if it sleeps on it. */
-static inline void shm_post(uint32_t *seq, uint32_t *flag)
+/* Publish: note the time in *my_posted, *seq += 1, wake the other side if it sleeps. */
+static inline void shm_post(uint32_t *seq, uint32_t *flag, uint64_t *my_posted)
 {
+    STORE(my_posted, shm_now_ns());
     __atomic_add_fetch(seq, 1, __ATOMIC_SEQ_CST);
     if (LOAD(flag)) syscall(SYS_futex, seq, FUTEX_WAKE, 1, NULL, NULL, 0);
 }
