@@ -14,16 +14,16 @@
  *
  * Spin before sleeping: waking a sleeping process on an idle core costs tens of microseconds
  * (the core leaves its idle state), far more than a GetReal's whole round trip.  So each side
- * first polls the number for a short while (shm_spin), then sleeps on the futex as before.  The
- * poll yields the core every 16 checks: a woken process is often queued on its waker's core
- * (the scheduler's wake-affine placement), and a spin that kept that core would delay the very
- * answer it waits for by its whole length (measured: a 50 us spin without yields made the round
- * trip 105 us, the spin never catching).  The
- * spin is bounded (SPIN_MAX_NS) and adaptive (shm_spin): its budget covers the waits it caught
- * for the same kind of call (4 times the longest recent one; the client keys it by the request,
- * the server by the request it answered last), and halves at each wait it did not catch, so a wait that is always long (a
- * DoStep of milliseconds, the master busy with other FMUs) or a machine whose cores are all busy
- * soon spins only SPIN_MIN_NS, and a short wait on free cores is caught without a sleep.
+ * first polls the number for a while (shm_spin), then sleeps on the futex as before.  The poll
+ * yields the core every 16 checks: a woken process is often queued on its waker's core (the
+ * scheduler's wake-affine placement), and a spin that kept that core would delay the very answer
+ * it waits for by its whole length (measured: a 50 us spin without yields made the round trip
+ * 105 us, the spin never catching).  The spin is bounded (SPIN_MAX_NS) and adaptive: its budget
+ * covers the waits it caught for the same kind of call (4 times the longest recent one; the
+ * client keys it by the request, the server by the request it answered last) and halves at each
+ * wait it did not catch, so a wait that is always long (a DoStep of milliseconds, the master busy
+ * with other FMUs) soon spins only SPIN_MIN_NS, and a short wait is caught without a sleep.  On
+ * a machine whose cores are busy, spinning stops for a while (see shm_spin).
  */
 #ifndef SHIPFMU_SHM_H
 #define SHIPFMU_SHM_H
