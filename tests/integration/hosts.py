@@ -1,5 +1,6 @@
-"""Helpers of the host tests (tests/integration/test_hostile_hosts.py): the C test host, the
-environment a non-Python host needs for a plain FMU, unzipped FMUs of either kind."""
+"""Helpers of the host tests (test_hostile_hosts.py, test_isolation.py, test_probe_host.py,
+test_plain_threads.py, test_export_fmu_steps.py): the C test host, the environment a non-Python
+host needs for a plain FMU, unzipped FMUs of either kind, valgrind's findings in FMU binaries."""
 import shutil
 import subprocess
 import sys
@@ -52,3 +53,13 @@ def unzip(fmu: Path, folder: Path) -> Path:
     with zipfile.ZipFile(fmu) as z:
         z.extractall(folder)
     return folder
+
+
+def fmu_memory_errors(log: str):
+    """tests/integration/test_memory_safety.py's filter: invalid reads/writes/frees whose stacks
+    pass through an FMU binary (the interpreter's and the dynamic loader's own noise left out)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("memory_safety", Path(__file__).with_name("test_memory_safety.py"))
+    memory_safety = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(memory_safety)
+    return memory_safety.fmu_memory_errors(log)

@@ -18,7 +18,6 @@ import re
 import shutil
 import subprocess
 import sys
-import sysconfig
 import zipfile
 from pathlib import Path
 
@@ -36,6 +35,9 @@ from orchestrator.core.results import read_csv  # noqa: E402
 from orchestrator.engines.container import export_fmu  # noqa: E402
 from orchestrator.session.loading import load_wiring  # noqa: E402
 from orchestrator.session.runner import run  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
+from hosts import plain_env  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 NATIVE = REPO / "tests" / "native"
@@ -69,13 +71,6 @@ def stephost(tmp_path_factory):
     subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
                     str(NATIVE / "stephost.c"), "-ldl"], check=True, capture_output=True, text=True)
     return exe
-
-
-def plain_env():
-    """What a non-Python host needs for plain FMUs (docs/fmi-tools.md section 1)."""
-    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
-    return {"LD_PRELOAD": str(libpython), "PYTHONHOME": sys.base_prefix,
-            "PYTHONPATH": sysconfig.get_path("purelib")}
 
 
 def host_run(exe, folder, n, steps, vrs, sets="-", env=None, prefix=()):

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
-from hosts import NATIVE, built, compile_isohost, plain_env, unzip  # noqa: E402
+from hosts import NATIVE, built, compile_isohost, fmu_memory_errors, plain_env, unzip  # noqa: E402
 
 KINDS = ("plain", "standalone")
 #: a stopped model process is given up after this many seconds (SHIPFMU_TIMEOUT_S) in the test
@@ -90,16 +90,6 @@ def test_forked_python_host_child_instantiates_and_cannot_move_the_parents_model
     assert got["children_alive"] == 0
 
 
-def _fmu_memory_errors(log: str):
-    """tests/integration/test_memory_safety.py's filter: invalid reads/writes/frees whose stacks
-    pass through an FMU binary (the interpreter's and the dynamic loader's own noise left out)."""
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("memory_safety", Path(__file__).with_name("test_memory_safety.py"))
-    memory_safety = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(memory_safety)
-    return memory_safety.fmu_memory_errors(log)
-
-
 @pytest.mark.parametrize("kind", KINDS)
 def test_stray_pointers_under_valgrind_read_nothing_they_should_not(isohost, controller, kind, tmp_path):
     """memcheck on the host process (the loader and pythonfmu, or the process client, in it): no
@@ -114,4 +104,4 @@ def test_stray_pointers_under_valgrind_read_nothing_they_should_not(isohost, con
                        capture_output=True, text=True, timeout=1800)
     assert r.returncode == 0 and r.stdout.rstrip().endswith("done"), r.stderr[-3000:]
     text = log.read_text(errors="replace")
-    assert "ERROR SUMMARY" in text and _fmu_memory_errors(text) == []
+    assert "ERROR SUMMARY" in text and fmu_memory_errors(text) == []

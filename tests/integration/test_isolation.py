@@ -30,6 +30,9 @@ from orchestrator.core.errors import BadInput
 from orchestrator.fmubuild import standalone
 from orchestrator.fmubuild.build import ensure_built
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
+from hosts import compile_isohost  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[2]
 NATIVE = REPO / "tests" / "native"
 PY313 = Path.home() / ".pyenv" / "versions" / "3.13.0" / "bin" / "python3"
@@ -58,16 +61,7 @@ def fmus():
 
 @pytest.fixture(scope="module")
 def isohost(tmp_path_factory):
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler for the test host")
-    exe = tmp_path_factory.mktemp("isohost") / "isohost"
-    subprocess.run([cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror",
-                    f"-I{REPO / 'orchestrator' / 'fmubuild' / 'loader_c'}", "-o", str(exe),
-                    *(str(NATIVE / f) for f in ("isohost.c", "isohost_cmds.c", "isohost_more.c",
-                                                               "isohost_hostile.c")),
-                    "-ldl", "-pthread"], check=True, capture_output=True, text=True)
-    return exe
+    return compile_isohost(tmp_path_factory.mktemp("isohost"))
 
 
 @pytest.fixture(scope="module")

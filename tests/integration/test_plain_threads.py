@@ -18,13 +18,15 @@ import re
 import shutil
 import subprocess
 import sys
-import sysconfig
 import zipfile
 from pathlib import Path
 
 import pytest
 
 from orchestrator.fmubuild.build import ensure_built
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
+from hosts import fmu_memory_errors, plain_env  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 NATIVE = REPO / "tests" / "native"
@@ -41,13 +43,6 @@ CASES = {("same", n): ("controller",) for n in (2, 4, 8)}
 CASES.update({("different", 2): ("hull", "environment"), ("different", 4): FOUR,
               ("different", 8): FOUR + tuple(f"{n}_copy" for n in FOUR)})
 RUN_TIMEOUT = 120    # s per process: one run of the old loader hung
-
-
-def plain_env():
-    """The environment a non-Python host needs for a plain FMU (as tests/integration/test_probe_host.py)."""
-    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
-    return {"LD_PRELOAD": str(libpython), "PYTHONHOME": sys.base_prefix,
-            "PYTHONPATH": sysconfig.get_path("purelib")}
 
 
 @pytest.fixture(scope="module")
@@ -176,9 +171,12 @@ from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 dirs, steps = sys.argv[2:], int(sys.argv[1])
 bar, out = threading.Barrier(len(dirs)), {}
+# read on the main thread first: fmpy validates with lxml, whose XML Schema parser is not
+# thread-safe ("Internal error: xmlSchemaPValAttrNodeValue" when four threads read at once)
+mds = {d: read_model_description(d.partition(":")[0]) for d in dirs}
 def job(k, d, bar):
+    md = mds[d]
     d, _, sets = d.partition(":")
-    md = read_model_description(d)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"][:4]
     s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier,
@@ -215,10 +213,6 @@ def test_python_host_on_four_threads_at_once(folders):
 def test_racehost_is_clean_under_valgrind(racehost, folders, tmp_path):
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind is not installed (Debian: apt-get install valgrind)")
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("memory_safety", Path(__file__).with_name("test_memory_safety.py"))
-    memory_safety = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(memory_safety)
     log = tmp_path / "vg.log"
     cmd = ["env", "-i", *[f"{k}={v}" for k, v in dict(plain_env(), PYTHONMALLOC="malloc").items()],
            shutil.which("valgrind"), f"--log-file={log}", "--num-callers=30", str(racehost), "4", str(STEPS),
@@ -227,4 +221,4 @@ def test_racehost_is_clean_under_valgrind(racehost, folders, tmp_path):
     assert r.returncode == 0 and "done 4/4" in r.stdout, r.stdout + r.stderr[-2000:]
     text = log.read_text(errors="replace")
     assert "ERROR SUMMARY" in text
-    assert memory_safety.fmu_memory_errors(text) == []
+    assert fmu_memory_errors(text) == []

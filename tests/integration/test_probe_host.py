@@ -10,13 +10,15 @@ format cases under valgrind memcheck.
 import shutil
 import subprocess
 import sys
-import sysconfig
 import zipfile
 from pathlib import Path
 
 import pytest
 
 from orchestrator.fmubuild.build import ensure_built
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
+from hosts import plain_env  # noqa: E402  (the environment a non-Python host needs for a plain FMU)
 
 REPO = Path(__file__).resolve().parents[2]
 NATIVE = REPO / "tests" / "native"
@@ -37,13 +39,6 @@ def probe(tmp_path_factory):
     subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
                     str(NATIVE / "probe.c"), "-ldl", "-lm"], check=True, capture_output=True, text=True)
     return exe
-
-
-def plain_env():
-    """The environment a non-Python host needs for a plain FMU (docs/fmi-tools.md section 1)."""
-    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
-    return {"LD_PRELOAD": str(libpython), "PYTHONHOME": sys.base_prefix,
-            "PYTHONPATH": sysconfig.get_path("purelib")}
 
 
 def _fmu(kind: str, name: str) -> Path:
