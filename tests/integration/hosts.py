@@ -16,16 +16,20 @@ LOADER_C = REPO / "orchestrator" / "fmubuild" / "loader_c"
 ISOHOST_C = ("isohost.c", "isohost_cmds.c", "isohost_more.c", "isohost_hostile.c")
 
 
-def compile_isohost(folder: Path) -> Path:
-    """tests/native/isohost (no Python in it), compiled into folder; skips without a compiler."""
+def compile_c(exe: Path, sources, libs=(), flags=("-O2",)) -> Path:
+    """A test program from C sources (C99, warnings as errors, loader_c/ on the include path);
+    skips the test without a C compiler."""
     cc = shutil.which("cc") or shutil.which("gcc")
     if cc is None:
         pytest.skip("no C compiler for the test host")
-    exe = folder / "isohost"
-    subprocess.run([cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}",
-                    "-o", str(exe), *(str(NATIVE / f) for f in ISOHOST_C), "-ldl", "-pthread"],
-                   check=True, capture_output=True, text=True)
+    subprocess.run([cc, "-std=c99", *flags, "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
+                    *map(str, sources), *libs], check=True, capture_output=True, text=True)
     return exe
+
+
+def compile_isohost(folder: Path) -> Path:
+    """tests/native/isohost (no Python in it), compiled into folder."""
+    return compile_c(folder / "isohost", [NATIVE / f for f in ISOHOST_C], ("-ldl", "-pthread"), ("-O2", "-g"))
 
 
 def plain_env() -> dict:

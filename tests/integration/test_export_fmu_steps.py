@@ -37,7 +37,7 @@ from orchestrator.session.loading import load_wiring  # noqa: E402
 from orchestrator.session.runner import run  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
-from hosts import plain_env  # noqa: E402
+from hosts import compile_c, plain_env  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 NATIVE = REPO / "tests" / "native"
@@ -64,13 +64,7 @@ def plant(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def stephost(tmp_path_factory):
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler for the C host")
-    exe = tmp_path_factory.mktemp("stephost") / "stephost"
-    subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
-                    str(NATIVE / "stephost.c"), "-ldl"], check=True, capture_output=True, text=True)
-    return exe
+    return compile_c(tmp_path_factory.mktemp("stephost") / "stephost", [NATIVE / "stephost.c"], ("-ldl",))
 
 
 def host_run(exe, folder, n, steps, vrs, sets="-", env=None, prefix=()):

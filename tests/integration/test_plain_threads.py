@@ -26,7 +26,7 @@ import pytest
 from orchestrator.fmubuild.build import ensure_built
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
-from hosts import fmu_memory_errors, plain_env  # noqa: E402
+from hosts import compile_c, fmu_memory_errors, plain_env  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 NATIVE = REPO / "tests" / "native"
@@ -47,14 +47,8 @@ RUN_TIMEOUT = 120    # s per process: one run of the old loader hung
 
 @pytest.fixture(scope="module")
 def racehost(tmp_path_factory):
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler for the test host")
-    exe = tmp_path_factory.mktemp("racehost") / "racehost"
-    subprocess.run([cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
-                    str(NATIVE / "racehost.c"), str(LOADER_C / "pyinit_once.c"), "-ldl", "-lm", "-pthread"],
-                   check=True, capture_output=True, text=True)
-    return exe
+    return compile_c(tmp_path_factory.mktemp("racehost") / "racehost",
+                     [NATIVE / "racehost.c", LOADER_C / "pyinit_once.c"], ("-ldl", "-lm", "-pthread"), ("-O2", "-g"))
 
 
 @pytest.fixture(scope="module")

@@ -15,14 +15,11 @@ from pathlib import Path
 
 import pytest
 
-from orchestrator.fmubuild.build import ensure_built
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # --import-mode=importlib: no automatic path
-from hosts import plain_env  # noqa: E402  (the environment a non-Python host needs for a plain FMU)
+from hosts import LOADER_C, NATIVE, built, compile_c, fmu_memory_errors, plain_env  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
-NATIVE = REPO / "tests" / "native"
-LOADER_C = REPO / "orchestrator" / "fmubuild" / "loader_c"
 FORMAT_NAME = "x%s%s%s%s%s%s%s%s%s%s%n"
 OTHERS = ("hull", "environment", "propulsion")
 #: 50 fmi2GetFMUstate calls reusing one state: before, the hull grew by 66 MB (a leaked copy per
@@ -32,25 +29,7 @@ REUSE_GROWTH_KB = 1024
 
 @pytest.fixture(scope="module")
 def probe(tmp_path_factory):
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler for the probe host")
-    exe = tmp_path_factory.mktemp("probe") / "probe"
-    subprocess.run([cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
-                    str(NATIVE / "probe.c"), "-ldl", "-lm"], check=True, capture_output=True, text=True)
-    return exe
-
-
-def _fmu(kind: str, name: str) -> Path:
-    if kind == "plain":
-        return ensure_built(name)
-    from orchestrator.fmubuild import standalone
-    from orchestrator.core.errors import BadInput
-    try:
-        standalone.check_toolchain()
-    except BadInput as exc:
-        pytest.skip(str(exc))
-    return standalone.build_standalone(name)
+    return compile_c(tmp_path_factory.mktemp("probe") / "probe", [NATIVE / "probe.c"], ("-ldl", "-lm"))
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +39,7 @@ def unpacked(tmp_path_factory):
     def get(kind: str, name: str) -> Path:
         if (kind, name) not in cache:
             folder = tmp_path_factory.mktemp(f"{kind}_{name}")
-            with zipfile.ZipFile(_fmu(kind, name)) as z:
+            with zipfile.ZipFile(built(kind, name)) as z:
                 z.extractall(folder)
             cache[kind, name] = folder
         return cache[kind, name]
@@ -163,27 +142,18 @@ def test_probe_host_every_fmu(probe, unpacked, kind, name, tmp_path):
 def test_uri_name_and_format_cases_are_clean_under_valgrind(probe, unpacked, case, tmp_path):
     if shutil.which("valgrind") is None:
         pytest.skip("valgrind is not installed (Debian: apt-get install valgrind)")
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("memory_safety", Path(__file__).with_name("test_memory_safety.py"))
-    memory_safety = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(memory_safety)
     log = tmp_path / "vg.log"
     r = run_probe(probe, "plain", unpacked("plain", "controller"), case, env={"PYTHONMALLOC": "malloc"},
                   prefix=(shutil.which("valgrind"), f"--log-file={log}", "--num-callers=30"))
     assert r.done, r.out
     text = log.read_text(errors="replace")
     assert "ERROR SUMMARY" in text
-    assert memory_safety.fmu_memory_errors(text) == []
+    assert fmu_memory_errors(text) == []
 
 
 def test_uri_normalization_table(tmp_path):
     """tests/native/uri_test.c: the RFC 8089 forms, escapes and refusals of loader_c/uri.c."""
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler")
-    exe = tmp_path / "uri_test"
-    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
-                    str(NATIVE / "uri_test.c"), str(LOADER_C / "uri.c")], check=True, capture_output=True)
+    exe = compile_c(tmp_path / "uri_test", [NATIVE / "uri_test.c", LOADER_C / "uri.c"], flags=())
     r = subprocess.run([str(exe)], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok 21", r.stdout
 
@@ -191,17 +161,12 @@ def test_uri_normalization_table(tmp_path):
 def test_log_text_table(tmp_path):
     """tests/native/logtext_test.c: '%'/'#' doubling and the loggingOn/category filter of
     loader_c/logtext.c (shared by the loader and the container shim)."""
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler")
-    exe = tmp_path / "logtext_test"
-    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{LOADER_C}", "-o", str(exe),
-                    str(NATIVE / "logtext_test.c"), str(LOADER_C / "logtext.c")], check=True, capture_output=True)
+    exe = compile_c(tmp_path / "logtext_test", [NATIVE / "logtext_test.c", LOADER_C / "logtext.c"], flags=())
     r = subprocess.run([str(exe)], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok 19", r.stdout
 
 
 def test_plain_and_standalone_builds_have_distinct_guids():
     from fmpy import read_model_description
-    assert read_model_description(str(_fmu("plain", "controller"))).guid != \
-        read_model_description(str(_fmu("standalone", "controller"))).guid
+    assert read_model_description(str(built("plain", "controller"))).guid != \
+        read_model_description(str(built("standalone", "controller"))).guid

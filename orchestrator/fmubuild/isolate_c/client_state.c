@@ -105,8 +105,8 @@ EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
     fmi2Status st;
     if (!s || !*s) return fmi2OK;                /* FMI: NULL is ignored */
     if (!(in = begin_state(c, OP_FREE_STATE, *s, &p))) return fmi2Error;   /* reason logged */
-    st = in->dead ? fmi2OK : roundtrip(in, OP_FREE_STATE, in->timeout_ms);
-    unlink_state(in, p);                         /* ours even if the server is gone */
+    st = roundtrip(in, OP_FREE_STATE, in->timeout_ms);   /* call_begin refused a dead instance */
+    unlink_state(in, p);                         /* ours even if the server died in this call */
     *s = NULL;
     return call_end(in, st);
 }
